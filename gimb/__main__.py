@@ -1,0 +1,3 @@
+from gimb.cli import main
+
+main()

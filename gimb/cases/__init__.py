@@ -1,0 +1,24 @@
+"""Registry of case types: the one constant mapping of case names to their functions.
+
+Each case type provides ``parse(raw) -> case`` (validation of the whole case
+file), ``solve(case) -> RunOutput`` and ``modes(case, n) -> list[dict]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+from gimb.cases import bar
+
+
+@dataclass(frozen=True)
+class CaseType:
+    parse: Callable
+    solve: Callable
+    modes: Callable
+
+
+CASES: dict[str, CaseType] = {
+    "bar": CaseType(bar.parse, bar.solve, bar.modes),
+}

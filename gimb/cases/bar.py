@@ -1,0 +1,213 @@
+"""The bar case: schema of its case file and its solvers (FE/GIMB and exact).
+
+.. code-block:: yaml
+
+    case: bar
+    bar: {young_modulus: 2.1e11, density: 7.9e3, length: 0.3, area: 9.0e-4,
+          n_elements: 30, mass_matrix: consistent}
+    impactor: {mass: 2.133, velocity: 1.0}
+    coordinates: {kind: nodal}            # or {kind: modal, n_modes: 20}
+    impact: {restitution: 0.0}
+    integrator: {method: newmark, gamma: 0.5, beta: 0.25, time_step: 5.89e-7, end_time: 6.0e-4}
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from gimb import schema as S
+from gimb.schema import ConfigError
+
+SOLVERS = ("gimb", "exact")
+TOP_KEYS = frozenset({"case", "name", "description", "solver", "bar", "impactor", "coordinates",
+                      "impact", "integrator", "output"})
+
+
+@dataclass(frozen=True)
+class BarSpec:
+    young_modulus: float
+    density: float
+    length: float
+    area: float
+    n_elements: int
+    mass_matrix: str
+
+
+@dataclass(frozen=True)
+class ImpactorSpec:
+    mass: float
+    velocity: float
+
+
+@dataclass(frozen=True)
+class CoordinatesSpec:
+    kind: str
+    n_modes: int | None
+
+
+@dataclass(frozen=True)
+class ImpactSpec:
+    restitution: float
+    penetration_tolerance: float | None
+    max_balances: int
+    period_gap: float | None
+
+
+@dataclass(frozen=True)
+class IntegratorSpec:
+    method: str
+    gamma: float
+    beta: float
+    time_step: float
+    end_time: float
+    min_time_step: float | None
+
+
+@dataclass(frozen=True)
+class OutputSpec:
+    every: int
+    coordinates: bool
+    points: int
+
+
+@dataclass(frozen=True)
+class BarCase:
+    case: str
+    name: str | None
+    description: str | None
+    solver: str
+    bar: BarSpec
+    impactor: ImpactorSpec
+    coordinates: CoordinatesSpec
+    impact: ImpactSpec
+    integrator: IntegratorSpec
+    output: OutputSpec
+
+
+def _bar(raw) -> BarSpec:
+    p = "bar"
+    d = S.section(raw, p, {"young_modulus", "density", "length", "area", "n_elements", "mass_matrix"})
+    return BarSpec(
+        young_modulus=S.number(d, "young_modulus", p, positive=True),
+        density=S.number(d, "density", p, positive=True),
+        length=S.number(d, "length", p, positive=True),
+        area=S.number(d, "area", p, positive=True),
+        n_elements=S.integer(d, "n_elements", p, low=1, high=1_000_000),
+        mass_matrix=S.choice(d, "mass_matrix", p, ("consistent", "lumped"), default="consistent"),
+    )
+
+
+def _impactor(raw) -> ImpactorSpec:
+    p = "impactor"
+    d = S.section(raw, p, {"mass", "velocity"})
+    v = S.number(d, "velocity", p)
+    if not v > 0:
+        raise ConfigError("impactor.velocity", d["velocity"],
+                          "a positive number (m/s, toward the clamp: the impactor must strike the bar)")
+    return ImpactorSpec(mass=S.number(d, "mass", p, positive=True), velocity=v)
+
+
+def _coordinates(raw, n_free: int) -> CoordinatesSpec:
+    p = "coordinates"
+    d = S.section(raw, p, {"kind", "n_modes"})
+    kind = S.choice(d, "kind", p, ("nodal", "modal"))
+    if kind == "nodal":
+        if d.get("n_modes") is not None:
+            raise ConfigError("coordinates.n_modes", d["n_modes"], "no n_modes with kind: nodal")
+        return CoordinatesSpec(kind, None)
+    n_modes = S.integer(d, "n_modes", p, low=1)
+    if n_modes > n_free:
+        raise ConfigError("coordinates.n_modes", n_modes,
+                          f"at most the {n_free} free degrees of freedom of bar.n_elements = {n_free}")
+    return CoordinatesSpec(kind, n_modes)
+
+
+def _impact(raw) -> ImpactSpec:
+    p = "impact"
+    d = S.section(raw, p, {"restitution", "penetration_tolerance", "max_balances", "period_gap"})
+    return ImpactSpec(
+        restitution=S.number(d, "restitution", p, low=0.0, high=1.0),
+        penetration_tolerance=S.optional_number(d, "penetration_tolerance", p, positive=True),
+        max_balances=S.integer(d, "max_balances", p, default=100_000, low=1),
+        period_gap=S.optional_number(d, "period_gap", p, positive=True),
+    )
+
+
+def _integrator(raw) -> IntegratorSpec:
+    p = "integrator"
+    d = S.section(raw, p, {"method", "gamma", "beta", "time_step", "end_time", "min_time_step"})
+    spec = IntegratorSpec(
+        method=S.choice(d, "method", p, ("newmark",), default="newmark"),
+        gamma=S.number(d, "gamma", p, default=0.5, low=0.5, high=1.0),
+        beta=S.number(d, "beta", p, default=0.25, low=0.0, high=0.5),
+        time_step=S.number(d, "time_step", p, positive=True),
+        end_time=S.number(d, "end_time", p, positive=True),
+        min_time_step=S.optional_number(d, "min_time_step", p, positive=True),
+    )
+    if spec.time_step > spec.end_time:
+        raise ConfigError("integrator.time_step", d["time_step"],
+                          f"a step no longer than integrator.end_time = {spec.end_time:g} s")
+    if spec.end_time / spec.time_step > 1e9:
+        raise ConfigError("integrator.time_step", d["time_step"],
+                          "at most 1e9 steps up to integrator.end_time")
+    if spec.min_time_step is not None and spec.min_time_step > spec.time_step:
+        raise ConfigError("integrator.min_time_step", d["min_time_step"],
+                          f"a step no longer than integrator.time_step = {spec.time_step:g} s")
+    return spec
+
+
+def _output(raw) -> OutputSpec:
+    p = "output"
+    d = S.section(raw, p, {"every", "coordinates", "points"}, required=False)
+    return OutputSpec(
+        every=S.integer(d, "every", p, default=1, low=1),
+        coordinates=S.boolean(d, "coordinates", p, default=False),
+        points=S.integer(d, "points", p, default=2001, low=2, high=10_000_000),
+    )
+
+
+def parse(raw: dict) -> BarCase:
+    """Validate a raw ``case: bar`` mapping (see the module docstring)."""
+    S.section(raw, "", TOP_KEYS)
+    bar = _bar(raw.get("bar", S.MISSING))
+    solver = S.choice(raw, "solver", "", SOLVERS, default="gimb")
+    name = raw.get("name")
+    if name is not None and (not isinstance(name, str) or not name.strip()):
+        raise ConfigError("name", name, "a non-empty string")
+    desc = raw.get("description")
+    if desc is not None and not isinstance(desc, str):
+        raise ConfigError("description", desc, "a string")
+    return BarCase(
+        case="bar", name=name, description=desc, solver=solver, bar=bar,
+        impactor=_impactor(raw.get("impactor", S.MISSING)),
+        coordinates=_coordinates(raw.get("coordinates", S.MISSING), bar.n_elements),
+        impact=_impact(raw.get("impact", S.MISSING)),
+        integrator=_integrator(raw.get("integrator", S.MISSING)),
+        output=_output(raw.get("output", S.MISSING)),
+    )
+
+
+def solve(case: BarCase):
+    """Run the case with its solver; returns a :class:`~gimb.results.RunOutput`."""
+    if case.solver == "exact":
+        from gimb.cases.bar_exact import solve_exact
+
+        return solve_exact(case)
+    from gimb.cases.bar_gimb import solve_gimb
+
+    return solve_gimb(case)
+
+
+def modes(case: BarCase, n: int | None = None) -> list[dict]:
+    """Natural frequencies of the case's FE bar (all axial)."""
+    from gimb.bar import assemble_bar
+    from gimb.reduction import lowest_modes
+
+    b = case.bar
+    M, K = assemble_bar(b.young_modulus, b.density, b.length, b.area, b.n_elements, b.mass_matrix)
+    count = min(n or b.n_elements, b.n_elements)
+    omega, _ = lowest_modes(K, M, count)
+    return [{"mode": i + 1, "omega": float(w), "frequency": float(w / (2 * np.pi)), "type": "axial"}
+            for i, w in enumerate(omega)]

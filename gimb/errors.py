@@ -1,0 +1,5 @@
+"""Errors a run can end with (a bad case file raises :class:`gimb.schema.ConfigError`)."""
+
+
+class SimulationError(RuntimeError):
+    """A run that went wrong: non-finite state, too many balances, step-size floor reached."""

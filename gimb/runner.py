@@ -1,0 +1,47 @@
+"""Run one validated case and write its result file.
+
+This is the only place that times a run and turns a solver's
+:class:`~gimb.results.RunOutput` into a file: the command line and the sweep
+executor both call :func:`run_case`.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import time
+from pathlib import Path
+
+from gimb import __version__
+from gimb.cases import CASES
+from gimb.config import to_yaml
+from gimb.h5io import write_result
+
+
+def default_output(case) -> Path:
+    stem = case.name or case.case
+    return Path("runs") / f"{stem}.h5"
+
+
+def run_case(case, out: str | Path | None = None, command_line: str = "",
+             run_key: str | None = None) -> dict:
+    """Solve ``case``, write its HDF5 result to ``out`` and return the summary.
+
+    The summary is the solver's plus ``wall_time`` (s, solve and write) and
+    ``output`` (the path written).
+    """
+    out = Path(out) if out is not None else default_output(case)
+    started = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    t0 = time.perf_counter()
+    output = CASES[case.case].solve(case)
+    solve_time = time.perf_counter() - t0
+    output.summary["solve_time"] = solve_time
+    attrs = {"case": to_yaml(case), "gimb_version": __version__, "command_line": command_line,
+             "start_time": started, "solve_time": solve_time}
+    if run_key is not None:
+        attrs["run_key"] = run_key
+    attrs["wall_time"] = time.perf_counter() - t0
+    write_result(out, output, attrs)
+    summary = dict(output.summary)
+    summary["wall_time"] = time.perf_counter() - t0
+    summary["output"] = str(out)
+    return summary
