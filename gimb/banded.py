@@ -10,7 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import cho_solve_banded, cholesky_banded
+from scipy.linalg import cholesky_banded
+from scipy.linalg.lapack import dpbtrs
 
 
 @dataclass(frozen=True)
@@ -96,4 +97,7 @@ class BandedFactor:
     def solve(self, b: np.ndarray) -> np.ndarray:
         if self._diag:
             return (self._inv * b.T).T if b.ndim == 2 else self._inv * b
-        return cho_solve_banded((self._c, False), b)
+        x, info = dpbtrs(self._c, b, lower=0)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"banded back-substitution failed (info {info})")
+        return x

@@ -18,7 +18,7 @@ import numpy as np
 from gimb.banded import SymBanded
 from gimb.elements import truss_mass, truss_stiffness
 from gimb.errors import SimulationError
-from gimb.impact import solve_balance
+from gimb.impact import PreparedBalance
 from gimb.newmark import NewmarkStepper, State
 from gimb.reduction import lowest_modes
 
@@ -178,18 +178,22 @@ def simulate(model: BarModel, p: SimParams, impactor_velocity: float) -> BarHist
 def _run(model: BarModel, stepper: NewmarkStepper, s: State, p: SimParams) -> BarHistory:
     imp = model.impactor
     fr = model.l_q[:-1]
+    impulse = PreparedBalance(stepper.mass_factor, model.l_q)
     rec = {k: [] for k in ("t", "u_m", "v_m", "u_f", "v_f", "kin", "str")}
     qs, vs = [], []
     bal = {k: [] for k in ("t", "H", "dv", "rb", "ra", "pen", "vm")}
 
-    def record(st: State) -> None:
+    def energies(st: State) -> tuple[float, float]:
+        return 0.5 * model.M.quad(st.v), 0.5 * model.K.quad(st.q)
+
+    def record(st: State, kin: float, strain: float) -> None:
         rec["t"].append(st.t)
         rec["u_m"].append(st.q[imp])
         rec["v_m"].append(st.v[imp])
         rec["u_f"].append(float(fr @ st.q[:-1]))
         rec["v_f"].append(float(fr @ st.v[:-1]))
-        rec["kin"].append(0.5 * model.M.quad(st.v))
-        rec["str"].append(0.5 * model.K.quad(st.q))
+        rec["kin"].append(kin)
+        rec["str"].append(strain)
         if p.record_coordinates:
             qs.append(st.q[:-1].copy())
             vs.append(st.v[:-1].copy())
@@ -198,11 +202,12 @@ def _run(model: BarModel, stepper: NewmarkStepper, s: State, p: SimParams) -> Ba
         if len(bal["t"]) >= p.max_balances:
             raise SimulationError(f"more than impact.max_balances = {p.max_balances} balances "
                                   f"by t = {st.t:.6g} s")
-        b = solve_balance(stepper.mass_factor, model.l_q, st.v, p.restitution)
+        b = impulse.solve(st.v, p.restitution)
         v = st.v + b.dv
-        # Positions do not change during a balance; the acceleration follows
-        # from the (unchanged) configuration.
-        a = stepper.equilibrium_acceleration(st.q)
+        # Positions do not change during a balance, and the bar's forces
+        # depend on positions only: the acceleration before the jump already
+        # satisfies M a = -K q and stays valid (checked in the tests).
+        a = st.a
         bal["t"].append(st.t)
         bal["H"].append(b.H)
         bal["dv"].append(b.dv)
@@ -218,13 +223,16 @@ def _run(model: BarModel, stepper: NewmarkStepper, s: State, p: SimParams) -> Ba
     # The state before any balance is recorded first: it carries the initial
     # energy.  When the bodies touch at t = 0 the state after the first
     # balance follows at the same time.
-    record(s)
-    E0 = rec["kin"][0] + rec["str"][0]
+    kin, strain = energies(s)
+    record(s, kin, strain)
+    E0 = kin + strain
     drift = 0.0
     pen, app = _contact(model, s)
     if pen >= 0.0 and app >= 0.0:
         s = balance(s, pen)
-        record(s)
+        kin, strain = energies(s)
+        record(s, kin, strain)
+        drift = abs(kin + strain - E0)
     dt = dt_nominal
     eps = 1e-12 * dt_nominal
     k = 0
@@ -246,11 +254,11 @@ def _run(model: BarModel, stepper: NewmarkStepper, s: State, p: SimParams) -> Ba
         if pen >= 0.0 and app >= 0.0:
             s = balance(s, pen)
             dt = dt_nominal
-        energy = 0.5 * (model.M.quad(s.v) + model.K.quad(s.q))
-        drift = max(drift, abs(energy - E0))
+        kin, strain = energies(s)
+        drift = max(drift, abs(kin + strain - E0))
         k += 1
         if k % p.record_every == 0 or s.t >= p.end_time - eps:
-            record(s)
+            record(s, kin, strain)
 
     n_dof = model.n
     drift = drift / E0 if E0 > 0 else 0.0

@@ -20,8 +20,18 @@ from gimb.schema import ConfigError
 EXIT_CONFIG = 2
 
 
-def command_line() -> str:
-    return " ".join(shlex.quote(a) for a in ["gimb", *sys.argv[1:]])
+def command_line(command: str, case_file, sets=(), **options) -> str:
+    """The gimb command line that reproduces this invocation (from its parsed parameters)."""
+    words = ["gimb", command, str(case_file)]
+    for item in sets:
+        words += ["--set", item]
+    for name, value in options.items():
+        flag = "--" + name.replace("_", "-")
+        if value is True:
+            words.append(flag)
+        elif value not in (None, False):
+            words += [flag, str(value)]
+    return " ".join(shlex.quote(w) for w in words)
 
 
 def fail_config(exc: ConfigError):
@@ -85,7 +95,7 @@ def run(case_file, sets, out, as_json, point):
     except ConfigError as exc:
         fail_config(exc)
     try:
-        summary = run_case(case, out, command_line=command_line())
+        summary = run_case(case, out, command_line=command_line("run", case_file, sets, out=out, point=point))
     except SimulationError as exc:
         click.echo(f"gimb: run failed: {exc}", err=True)
         sys.exit(1)

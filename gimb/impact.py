@@ -65,8 +65,8 @@ def solve_balance(M, l_q: np.ndarray, v: np.ndarray, restitution: float,
         Mass matrix at the current configuration.  A dense matrix is solved
         as the augmented system of eq. (6) as printed; a factorised solver
         (banded or diagonal mass of a large model) is solved through the
-        Schur complement of the same system, which is algebraically identical
-        and costs ``n_c + 1`` back-substitutions.
+        Schur complement of the same system (:class:`PreparedBalance`), which
+        is algebraically identical and costs ``n_c + 1`` back-substitutions.
     l_q : ndarray, shape (n,)
         Gradient of the normal distance with respect to the coordinates.
     v : ndarray, shape (n,)
@@ -76,36 +76,60 @@ def solve_balance(M, l_q: np.ndarray, v: np.ndarray, restitution: float,
     C_q : ndarray, shape (n_c, n), optional
         Constraint Jacobian; absent or empty for an unconstrained system.
     """
+    if not isinstance(M, np.ndarray):
+        return PreparedBalance(M, l_q, C_q).solve(v, restitution)
     l_q = np.asarray(l_q, dtype=float)
     v = np.asarray(v, dtype=float)
     n = v.shape[0]
     C_q = np.zeros((0, n)) if C_q is None else np.atleast_2d(np.asarray(C_q, dtype=float))
     n_c = C_q.shape[0]
-    w = restitution_rhs(l_q, v, restitution)
-    if isinstance(M, np.ndarray):
-        A = np.zeros((n + n_c + 1, n + n_c + 1))
-        A[:n, :n] = M
-        A[:n, n:n + n_c] = C_q.T
-        A[:n, n + n_c] = -l_q
-        A[n:n + n_c, :n] = C_q
-        A[n + n_c, :n] = l_q
-        rhs = np.zeros(n + n_c + 1)
-        rhs[-1] = w
-        x = np.linalg.solve(A, rhs)
-        dv, H_lambda, H = x[:n], x[n:n + n_c], float(x[-1])
-    else:
-        # Schur complement: with B = [C_q; l_q] and mu = [H_lambda; -H],
-        # M dv + B^T mu = 0 and B dv = [0; w].
-        B = np.vstack([C_q, l_q[None, :]])
-        MinvBt = M.solve(B.T)
-        if MinvBt.ndim == 1:
-            MinvBt = MinvBt[:, None]
-        S = B @ MinvBt
-        r = np.zeros(n_c + 1)
-        r[-1] = w
-        mu = -np.linalg.solve(S, r)
-        dv = -MinvBt @ mu
-        H_lambda, H = mu[:n_c], -float(mu[-1])
-    return Balance(dv=dv, H=H, H_lambda=np.asarray(H_lambda),
-                   normal_velocity_before=float(l_q @ v),
+    A = np.zeros((n + n_c + 1, n + n_c + 1))
+    A[:n, :n] = M
+    A[:n, n:n + n_c] = C_q.T
+    A[:n, n + n_c] = -l_q
+    A[n:n + n_c, :n] = C_q
+    A[n + n_c, :n] = l_q
+    rhs = np.zeros(n + n_c + 1)
+    rhs[-1] = restitution_rhs(l_q, v, restitution)
+    x = np.linalg.solve(A, rhs)
+    dv, H_lambda, H = x[:n], x[n:n + n_c], float(x[-1])
+    return Balance(dv=dv, H=H, H_lambda=H_lambda, normal_velocity_before=float(l_q @ v),
                    normal_velocity_after=float(l_q @ (v + dv)))
+
+
+class PreparedBalance:
+    """Eq. (6) for a fixed mass matrix and fixed Jacobians, factorised once.
+
+    With ``B = [C_q; l_q]`` and ``mu = [H_lambda; -H]`` eq. (6) reads
+    ``M dv + B^T mu = 0`` and ``B dv = [0; w]``; its Schur complement
+    ``S = B M^{-1} B^T`` is formed once, so each balance of a linear model
+    (the bar, whose mass and contact Jacobian never change) costs O(n).
+
+    Parameters
+    ----------
+    M : MassSolver
+        Factorised mass matrix.
+    l_q : ndarray (n,)
+        Gradient of the normal distance.
+    C_q : ndarray (n_c, n), optional
+        Constraint Jacobian.
+    """
+
+    def __init__(self, M: MassSolver, l_q: np.ndarray, C_q: np.ndarray | None = None):
+        self.l_q = np.asarray(l_q, dtype=float)
+        n = self.l_q.shape[0]
+        C_q = np.zeros((0, n)) if C_q is None else np.atleast_2d(np.asarray(C_q, dtype=float))
+        self.n_c = C_q.shape[0]
+        B = np.vstack([C_q, self.l_q[None, :]])
+        MinvBt = np.asarray(M.solve(B.T)).reshape(n, self.n_c + 1)
+        self._MinvBt = MinvBt
+        self._S = B @ MinvBt
+
+    def solve(self, v: np.ndarray, restitution: float) -> Balance:
+        r = np.zeros(self.n_c + 1)
+        r[-1] = restitution_rhs(self.l_q, v, restitution)
+        mu = -np.linalg.solve(self._S, r)
+        dv = -self._MinvBt @ mu
+        return Balance(dv=dv, H=-float(mu[-1]), H_lambda=mu[:self.n_c],
+                       normal_velocity_before=float(self.l_q @ v),
+                       normal_velocity_after=float(self.l_q @ (v + dv)))
