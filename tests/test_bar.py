@@ -8,16 +8,22 @@ import pytest
 from gimb.bar import SimParams, assemble_bar, build_bar_model, simulate
 from gimb.cases.bar_gimb import solve_gimb
 from gimb.newmark import NewmarkStepper
-from conftest import make_case
+from gimb.config import load_case
+from conftest import CONFIGS, make_case
 
 E, RHO, L, A, M_IMP = 2.1e11, 7.9e3, 0.3, 9.0e-4, 2.133
-DT_TABLE3 = 2 * np.pi / (39 * np.pi * np.sqrt(E / RHO) / (2 * L)) / 10  # 5.96789e-7 s
 
 
-def test_table1_first_balance_exact(bar_raw):
+def test_table3_time_step_is_a_tenth_of_the_20th_mode_period():
+    """The row files of Table 3 use 2 pi / (39 pi c / (2 L)) / 10 = 5.96789e-7 s (c = sqrt(E / rho))."""
+    dt = 2 * np.pi / (39 * np.pi * np.sqrt(E / RHO) / (2 * L)) / 10
+    case = load_case(CONFIGS / "rows" / "table3_e1.0.yaml")
+    assert case.integrator.time_step == pytest.approx(dt, rel=1e-15)
+
+
+def test_table1_first_balance_exact():
     """Table 1: 3 elements, e = 1; the jumps are -13/74, 135/74, -18/37, 9/74 m/s exactly."""
-    s = solve_gimb(make_case(bar_raw, bar__n_elements=3, impact__restitution=1.0,
-                             integrator__time_step=1e-6, integrator__end_time=1e-6)).summary
+    s = solve_gimb(load_case(CONFIGS / "rows" / "table1.yaml")).summary
     fb = s["first_balance"]
     assert fb["time"] == 0.0
     assert fb["impactor_jump"] == pytest.approx(float(Fraction(-13, 74)), abs=1e-14)
@@ -32,30 +38,24 @@ def test_table1_first_balance_exact(bar_raw):
     assert fb["impulse"] == pytest.approx(M_IMP * 13 / 74)
 
 
-# (case overrides, balances, duration x1e-4 s, final velocity, energy loss %, first period (duration, velocity))
+# row case file under configs/rows: balances, duration (x1e-4 s), final velocity, energy loss (%),
+# first period (duration, velocity after it) where the paper brackets one
 TABLES = {
-    "T2-5nodes": (dict(bar__n_elements=5, impact__restitution=1.0, integrator__time_step=1e-6),
-                  12, "1.56", "-0.702", None, None),
-    "T2-10nodes": (dict(bar__n_elements=10, impact__restitution=1.0, integrator__time_step=1e-6),
-                   30, "1.78", "-0.715", None, None),
-    "T2-20nodes": (dict(bar__n_elements=20, impact__restitution=1.0, integrator__time_step=1e-6),
-                   63, "2.54", "-0.695", None, ("1.82", "-0.687")),
-    "T3-e1": (dict(bar__n_elements=100, coordinates={"kind": "modal", "n_modes": 20}, impact__restitution=1.0,
-                   integrator__time_step=DT_TABLE3), 49, "2.49", "-0.712", None, ("1.71", None)),
-    "T3-e0.7": (dict(bar__n_elements=100, coordinates={"kind": "modal", "n_modes": 20}, impact__restitution=0.7,
-                     integrator__time_step=DT_TABLE3), 296, "2.46", "-0.741", None, ("1.80", None)),
-    "T3-e0.3": (dict(bar__n_elements=100, coordinates={"kind": "modal", "n_modes": 20}, impact__restitution=0.3,
-                     integrator__time_step=DT_TABLE3), 338, "2.47", "-0.712", None, ("1.86", None)),
-    "T3-e0": (dict(bar__n_elements=100, coordinates={"kind": "modal", "n_modes": 20}, impact__restitution=0.0,
-                   integrator__time_step=DT_TABLE3), 352, "2.46", "-0.615", None, ("1.94", None)),
-    "T4-5.89e-7": (dict(impact__restitution=0.0, integrator__time_step=5.89e-7), 400, "2.47", "-0.42", "74", None),
-    "T4-2.95e-7": (dict(impact__restitution=0.0, integrator__time_step=2.95e-7), 731, "2.48", "-0.58", "52", None),
-    "T4-9.82e-8": (dict(impact__restitution=0.0, integrator__time_step=9.82e-8), 1954, "2.51", "-0.75", "24", None),
-    "T4-5.89e-8": (dict(impact__restitution=0.0, integrator__time_step=5.89e-8), 3117, "2.51", "-0.73", "16", None),
-    "T5-5.89e-7": (dict(impact__restitution=0.3, integrator__time_step=5.89e-7), 365, "2.47", "-0.57", "54", None),
-    "T5-2.95e-7": (dict(impact__restitution=0.3, integrator__time_step=2.95e-7), 680, "2.48", "-0.69", "34", None),
-    "T5-9.82e-8": (dict(impact__restitution=0.3, integrator__time_step=9.82e-8), 1849, "2.51", "-0.73", "14", None),
-    "T5-5.89e-8": (dict(impact__restitution=0.3, integrator__time_step=5.89e-8), 2907, "2.51", "-0.72", "9", None),
+    "table2_05_nodes": (12, "1.56", "-0.702", None, None),
+    "table2_10_nodes": (30, "1.78", "-0.715", None, None),
+    "table2_20_nodes": (63, "2.54", "-0.695", None, ("1.82", "-0.687")),
+    "table3_e1.0": (49, "2.49", "-0.712", None, ("1.71", None)),
+    "table3_e0.7": (296, "2.46", "-0.741", None, ("1.80", None)),
+    "table3_e0.3": (338, "2.47", "-0.712", None, ("1.86", None)),
+    "table3_e0.0": (352, "2.46", "-0.615", None, ("1.94", None)),
+    "table4_dt5.89e-7": (400, "2.47", "-0.42", "74", None),
+    "table4_dt2.95e-7": (731, "2.48", "-0.58", "52", None),
+    "table4_dt9.82e-8": (1954, "2.51", "-0.75", "24", None),
+    "table4_dt5.89e-8": (3117, "2.51", "-0.73", "16", None),
+    "table5_dt5.89e-7": (365, "2.47", "-0.57", "54", None),
+    "table5_dt2.95e-7": (680, "2.48", "-0.69", "34", None),
+    "table5_dt9.82e-8": (1849, "2.51", "-0.73", "14", None),
+    "table5_dt5.89e-8": (2907, "2.51", "-0.72", "9", None),
 }
 
 
@@ -66,10 +66,10 @@ def matches_printed(value: float, printed: str) -> bool:
 
 
 @pytest.mark.parametrize("row", list(TABLES), ids=list(TABLES))
-def test_tables_2_to_5_cell_for_cell(bar_raw, row):
+def test_tables_2_to_5_cell_for_cell(row):
     """Tables 2-5: balance counts exactly, durations, final velocities and energy losses to the printed digits."""
-    sets, n_bal, duration, velocity, loss, first = TABLES[row]
-    s = solve_gimb(make_case(bar_raw, **sets)).summary
+    n_bal, duration, velocity, loss, first = TABLES[row]
+    s = solve_gimb(load_case(CONFIGS / "rows" / f"{row}.yaml")).summary
     assert s["n_balances"] == n_bal
     assert f"{s['impact_duration'] * 1e4:.2f}" == duration
     assert matches_printed(s["final_velocity"], velocity)

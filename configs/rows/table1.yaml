@@ -1,0 +1,8 @@
+# Table 1: first balance, 3 elements, e = 1 (the run continues to the end of the impact).
+case: bar
+name: table1
+bar: {young_modulus: 2.1e11, density: 7.9e3, length: 0.3, area: 9.0e-4, n_elements: 3, mass_matrix: consistent}
+impactor: {mass: 2.133, velocity: 1.0}
+coordinates: {kind: nodal}
+impact: {restitution: 1.0}
+integrator: {method: newmark, gamma: 0.5, beta: 0.25, time_step: 1e-06, end_time: 0.0006}
