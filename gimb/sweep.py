@@ -1,0 +1,326 @@
+"""Sweeps: a case file's ``sweep:`` section expanded into validated points.
+
+.. code-block:: yaml
+
+    case: bar
+    ...                                   # the base case
+    sweep:
+      name: table2                        # study name (default: the file stem)
+      axes:                               # product, in file order, last varies fastest
+        impact.restitution: [1.0, 0.7, 0.3, 0.0]
+        integrator.time_step: {linspace: [1.0e-7, 1.0e-6, 4]}   # or {logspace: [a, b, n]}
+      zip:                                # groups varied together, each one more axis
+        - bar.n_elements: [5, 10, 20]
+          integrator.time_step: [1.0e-6, 1.0e-6, 1.0e-6]
+
+Expansion is pure: :func:`parse_sweep` turns the section into a frozen
+:class:`Sweep`, :func:`expand` lists the parameter sets and :func:`make_points`
+applies them to the base case and validates every point before anything runs.
+Reading files is left to :func:`load_sweep` and :func:`load_point`.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gimb.config import apply_sets, parse_assignment, parse_case, parse_yaml, read_raw, set_path
+from gimb.schema import MISSING, ConfigError
+
+SWEEP_KEYS = frozenset({"name", "axes", "zip"})
+RANGE_FORMS = ("linspace", "logspace")
+_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$")
+_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A parsed sweep section.
+
+    ``axes`` and every group of ``zips`` are tuples of ``(dotted key, values)``
+    pairs; the product runs over the axes, then over the zip groups (each one
+    axis), with the last varying fastest.
+    """
+
+    name: str
+    axes: tuple[tuple[str, tuple], ...]
+    zips: tuple[tuple[tuple[str, tuple], ...], ...]
+
+    @property
+    def keys(self) -> tuple[str, ...]:
+        return tuple(k for k, _ in self.axes) + tuple(k for g in self.zips for k, _ in g)
+
+    @property
+    def size(self) -> int:
+        n = 1
+        for _, values in self.axes:
+            n *= len(values)
+        for group in self.zips:
+            n *= len(group[0][1])
+        return n
+
+
+@dataclass(frozen=True)
+class Point:
+    """One expanded point: its index, swept values and validated case."""
+
+    index: int
+    params: dict
+    case: Any
+
+
+class PointError(ConfigError):
+    """A sweep point whose case does not validate."""
+
+    def __init__(self, exc: ConfigError, index: int, params: dict):
+        super().__init__(exc.path, exc.value, exc.expected)
+        self.index = index
+        self.params = params
+        shown = ", ".join(f"{k}={v!r}" for k, v in params.items())
+        self.args = (f"sweep point {index} ({shown}): {exc}",)
+
+    def __str__(self) -> str:
+        return self.args[0]
+
+
+def _plain(x: Any) -> Any:
+    """numpy scalars to Python numbers, so points round-trip through YAML and JSON."""
+    if isinstance(x, np.generic):
+        return x.item()
+    return x
+
+
+def axis_values(raw: Any, path: str) -> tuple:
+    """The values of one axis: a non-empty list or a ``{linspace|logspace: [a, b, n]}`` form."""
+    if isinstance(raw, list):
+        if not raw:
+            raise ConfigError(path, raw, "a non-empty list of values")
+        return tuple(raw)
+    if isinstance(raw, dict):
+        if len(raw) != 1 or next(iter(raw)) not in RANGE_FORMS:
+            raise ConfigError(path, raw, "a list of values or one of {linspace: [a, b, n]}, "
+                                         "{logspace: [a, b, n]}")
+        form, args = next(iter(raw.items()))
+        where = f"{path}.{form}"
+        if (not isinstance(args, list) or len(args) != 3
+                or any(isinstance(a, bool) or not isinstance(a, (int, float)) for a in args[:2])
+                or not np.all(np.isfinite(np.asarray(args[:2], dtype=float)))):
+            raise ConfigError(where, args, "[start, stop, count] with finite numbers")
+        count = args[2]
+        if isinstance(count, float) and count.is_integer():
+            count = int(count)
+        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+            raise ConfigError(where, args, "[start, stop, count] with an integer count >= 1")
+        fn = np.linspace if form == "linspace" else np.logspace
+        return tuple(float(v) for v in fn(float(args[0]), float(args[1]), count))
+    raise ConfigError(path, raw, "a list of values or one of {linspace: [a, b, n]}, {logspace: [a, b, n]}")
+
+
+def _key(key: Any, path: str) -> str:
+    if not isinstance(key, str) or not _KEY.match(key):
+        raise ConfigError(f"{path}.{key}", key, "a dotted case key path such as impact.restitution")
+    if key == "sweep" or key.startswith("sweep."):
+        raise ConfigError(f"{path}.{key}", key, "a key of the case, not of the sweep section")
+    return key
+
+
+def parse_sweep(raw: Any, default_name: str) -> Sweep:
+    """Validate a raw ``sweep`` section into a :class:`Sweep`.
+
+    Parameters
+    ----------
+    raw : dict
+        The mapping found under ``sweep``.
+    default_name : str
+        Study name when the section has none (the case file's stem).
+    """
+    if not isinstance(raw, dict):
+        raise ConfigError("sweep", raw, "a mapping with keys " + ", ".join(sorted(SWEEP_KEYS)))
+    for key in raw:
+        if key not in SWEEP_KEYS:
+            raise ConfigError(f"sweep.{key}", raw[key],
+                              f"no such key here (known keys: {', '.join(sorted(SWEEP_KEYS))})")
+    name = raw.get("name", default_name)
+    check_name(name, "sweep.name")
+    axes_raw = raw.get("axes") or {}
+    if not isinstance(axes_raw, dict):
+        raise ConfigError("sweep.axes", axes_raw, "a mapping of dotted case keys to lists of values")
+    axes = tuple((_key(k, "sweep.axes"), axis_values(v, f"sweep.axes.{k}")) for k, v in axes_raw.items())
+    zips_raw = raw.get("zip") or []
+    if not isinstance(zips_raw, list):
+        raise ConfigError("sweep.zip", zips_raw, "a list of groups, each a mapping of keys to equal-length lists")
+    zips = []
+    for i, group in enumerate(zips_raw):
+        where = f"sweep.zip[{i}]"
+        if not isinstance(group, dict) or not group:
+            raise ConfigError(where, group, "a non-empty mapping of dotted case keys to lists of values")
+        items = tuple((_key(k, where), axis_values(v, f"{where}.{k}")) for k, v in group.items())
+        lengths = {k: len(v) for k, v in items}
+        if len(set(lengths.values())) > 1:
+            raise ConfigError(where, lengths, "lists of equal length in one zip group")
+        zips.append(items)
+    sweep = Sweep(name=name, axes=axes, zips=tuple(zips))
+    _check_keys(sweep, require=False)
+    return sweep
+
+
+def check_name(name: Any, path: str) -> str:
+    if not isinstance(name, str) or not _NAME.match(name):
+        raise ConfigError(path, name, "a study name of letters, digits, '_', '-' and '.' "
+                                      "(it names the folder runs/<name>)")
+    return name
+
+
+def _check_keys(sweep: Sweep, require: bool = True) -> None:
+    seen: set[str] = set()
+    for key in sweep.keys:
+        if key in seen:
+            raise ConfigError(f"sweep.{key}", key, "each key swept once (in axes or in one zip group)")
+        seen.add(key)
+    for a, b in itertools.permutations(seen, 2):
+        if b.startswith(a + "."):
+            raise ConfigError(f"sweep.{b}", b, f"a key not inside another swept key ({a})")
+    if require and not seen:
+        raise ConfigError("sweep.axes", MISSING, "at least one axis or zip group")
+
+
+def parse_axis(item: str) -> tuple[str, tuple]:
+    """``"impact.restitution=1,0.5"`` -> ``("impact.restitution", (1, 0.5))``.
+
+    The value is a comma-separated list of YAML scalars, or a YAML list or range
+    form (``"integrator.time_step={logspace: [-7, -6, 3]}"``).
+    """
+    key, sep, value = item.partition("=")
+    key = key.strip()
+    value = value.strip()
+    if not sep or not _KEY.match(key):
+        raise ConfigError("--axis", item, "KEY.PATH=V1,V2,...")
+    text = value if value.startswith(("[", "{")) else f"[{value}]"
+    return key, axis_values(parse_yaml(text, f"--axis {key}"), f"--axis {key}")
+
+
+def with_axes(sweep: Sweep, overrides: list[tuple[str, tuple]] | tuple = ()) -> Sweep:
+    """``sweep`` with axes replaced (same key) or appended (new key) from the command line."""
+    axes = dict(sweep.axes)
+    zipped = {k for g in sweep.zips for k, _ in g}
+    for key, values in overrides:
+        if key in zipped:
+            raise ConfigError(f"--axis {key}", list(values),
+                              "a key that is not in a zip group (edit the group in the case file)")
+        axes[key] = tuple(values)
+    out = Sweep(name=sweep.name, axes=tuple(axes.items()), zips=sweep.zips)
+    _check_keys(out)
+    return out
+
+
+def with_name(sweep: Sweep, name: str | None) -> Sweep:
+    if name is None:
+        return sweep
+    return Sweep(name=check_name(name, "--name"), axes=sweep.axes, zips=sweep.zips)
+
+
+def expand(sweep: Sweep) -> list[dict]:
+    """Every parameter set of ``sweep``, in order: ``[{dotted key: value}, ...]``."""
+    factors = [[((k, _plain(v)),) for v in values] for k, values in sweep.axes]
+    for group in sweep.zips:
+        factors.append([tuple((k, _plain(vs[i])) for k, vs in group) for i in range(len(group[0][1]))])
+    return [dict(pair for part in combo for pair in part) for combo in itertools.product(*factors)]
+
+
+def make_points(base: dict, sweep: Sweep) -> list[Point]:
+    """Apply every parameter set to ``base`` and validate it; the first bad point raises.
+
+    Raises
+    ------
+    PointError
+        A point does not validate; names its key path, value and parameters.
+    ConfigError
+        Two points resolve to the same case.
+    """
+    from gimb.study import run_id
+
+    points = []
+    seen: dict[str, int] = {}
+    for index, params in enumerate(expand(sweep)):
+        raw = base
+        try:
+            for key, value in params.items():
+                raw = set_path(raw, key, value)
+            case = parse_case(raw)
+        except ConfigError as exc:
+            raise PointError(exc, index, params) from None
+        rid = run_id(case)
+        if rid in seen:
+            raise ConfigError("sweep", params,
+                              f"distinct points (point {index} is the same case as point {seen[rid]})")
+        seen[rid] = index
+        points.append(Point(index=index, params=params, case=case))
+    return points
+
+
+@dataclass(frozen=True)
+class SweepPlan:
+    """A loaded sweep file: what was written, what was overridden and its points."""
+
+    source: str
+    sweep_raw: dict
+    base: dict
+    sets: tuple[str, ...]
+    axis_overrides: tuple[str, ...]
+    sweep: Sweep
+    points: tuple[Point, ...]
+
+
+def split_file(path: str | Path) -> tuple[dict, dict]:
+    """The base case and the raw sweep section of a case file (``{}`` when it has none)."""
+    raw = read_raw(path)
+    sweep_raw = raw.get("sweep", MISSING)
+    base = {k: v for k, v in raw.items() if k != "sweep"}
+    if sweep_raw is MISSING:
+        return base, {}
+    if not isinstance(sweep_raw, dict):
+        raise ConfigError("sweep", sweep_raw, "a mapping with keys " + ", ".join(sorted(SWEEP_KEYS)))
+    return base, sweep_raw
+
+
+def plan(base: dict, sweep_raw: dict, default_name: str, sets=(), axes=(), name=None,
+         source: str = "") -> SweepPlan:
+    """Build a :class:`SweepPlan` from raw mappings (pure: no file is read)."""
+    sets = tuple(sets)
+    axes = tuple(axes)
+    sweep = parse_sweep(sweep_raw, default_name)
+    sweep = with_name(with_axes(sweep, [parse_axis(a) for a in axes]), name)
+    for item in sets:
+        key, _ = parse_assignment(item)
+        if key in sweep.keys:
+            raise ConfigError(f"--set {key}", item, f"a key that is not swept (use --axis {key}=V)")
+    base = apply_sets(base, sets)
+    points = make_points(base, sweep)
+    return SweepPlan(source=source, sweep_raw=sweep_raw, base=base, sets=sets,
+                     axis_overrides=axes, sweep=sweep, points=tuple(points))
+
+
+def load_sweep(path: str | Path, sets=(), axes=(), name=None) -> SweepPlan:
+    """Read a case file with a ``sweep`` section and expand it (``--set``, ``--axis``, ``--name``)."""
+    path = Path(path)
+    base, sweep_raw = split_file(path)
+    if not sweep_raw and not axes:
+        raise ConfigError("sweep", MISSING, f"a sweep section in {path} (or --axis KEY=V1,V2,...)")
+    return plan(base, sweep_raw, path.stem, sets, axes, name, source=str(path))
+
+
+def load_point(path: str | Path, sets=(), point: int = 0):
+    """The validated case of point ``point`` (0-based) of a sweep file, for ``gimb run --point``."""
+    path = Path(path)
+    base, sweep_raw = split_file(path)
+    if not sweep_raw:
+        raise ConfigError("--point", point, f"a case file with a sweep section ({path} has none)")
+    points = plan(base, sweep_raw, path.stem, sets, source=str(path)).points
+    if not 0 <= point < len(points):
+        raise ConfigError("--point", point, f"a point between 0 and {len(points) - 1}")
+    return points[point].case
