@@ -126,3 +126,4 @@ def modes(case_file, sets, count, as_json):
     click.echo(f"{'mode':>4}  {'omega (rad/s)':>14}  {'f (Hz)':>12}  type")
     for r in rows:
         click.echo(f"{r['mode']:>4}  {r['omega']:>14.6g}  {r['frequency']:>12.6g}  {r['type']}")
+from gimb import cli_study  # noqa: E402,F401

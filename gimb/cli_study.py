@@ -1,0 +1,178 @@
+"""Study commands: ``gimb sweep`` and ``gimb status``.
+
+Exit status of ``gimb sweep``: 0 when every run of the study is done, 1 when
+any failed (or ``--fail-fast`` stopped it), 2 for a bad case file or option, 3
+when another ``gimb sweep`` holds the study, 130 when interrupted.
+"""
+
+from __future__ import annotations
+
+import json
+import shlex
+import signal
+import sys
+from contextlib import contextmanager
+from pathlib import Path
+
+import click
+
+from gimb.cli import EXIT_CONFIG, fail_config, main
+from gimb.schema import ConfigError
+
+EXIT_FAILED = 1
+EXIT_BUSY = 3
+EXIT_INTERRUPTED = 130
+
+
+@contextmanager
+def _sigterm_as_interrupt():
+    """Treat SIGTERM (a batch system's time limit, `kill`) like Ctrl-C, for the same clean stop."""
+    def handler(signum, frame):
+        raise KeyboardInterrupt
+
+    try:
+        previous = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def sweep_command_line(case_file, sets=(), axes=(), **options) -> str:
+    """The ``gimb sweep`` command line of this invocation (from its parsed parameters)."""
+    words = ["gimb", "sweep", str(case_file)]
+    words += [w for item in sets for w in ("--set", item)]
+    words += [w for item in axes for w in ("--axis", item)]
+    for name, value in options.items():
+        flag = "--" + name.replace("_", "-")
+        if value is True:
+            words.append(flag)
+        elif value not in (None, False):
+            words += [flag, str(value)]
+    return " ".join(shlex.quote(w) for w in words)
+
+
+def _executor(jobs: int, scheduler: str | None):
+    from gimb.executor import dask_executor, process_executor
+
+    if scheduler is not None:
+        return dask_executor(scheduler)
+    return process_executor(jobs)
+
+
+@main.command()
+@click.argument("case_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--set", "sets", multiple=True, metavar="KEY.PATH=VALUE",
+              help="Override a key of the base case (repeatable).")
+@click.option("--axis", "axes", multiple=True, metavar="KEY.PATH=V1,V2,...",
+              help="Add an axis or replace one of the file's (repeatable).")
+@click.option("--name", default=None, help="Study name (default: sweep.name, else the file stem).")
+@click.option("-j", "--jobs", type=click.IntRange(min=1), default=None,
+              help="Local worker processes (default: the CPUs available).")
+@click.option("--scheduler", default=None, metavar="ADDRESS",
+              help="Run on an existing Dask distributed scheduler, e.g. tcp://host:8786.")
+@click.option("--force", is_flag=True, help="Rerun every run, done ones included.")
+@click.option("--rerun-failed", is_flag=True, help="Rerun failed runs too (default: only pending ones run).")
+@click.option("--fail-fast", is_flag=True, help="Stop at the first failed run.")
+@click.option("--runs-dir", type=click.Path(file_okay=False, path_type=Path), default=Path("runs"),
+              show_default=True, help="Folder holding the study folders.")
+def sweep(case_file, sets, axes, name, jobs, scheduler, force, rerun_failed, fail_fast, runs_dir):
+    """Run every point of a case file's sweep section into runs/<study>/."""
+    from gimb.executor import RunTask, default_jobs, run_tasks
+    from gimb.progress import Progress, format_params
+    from gimb.study import FAILED, StudyBusy, StudySession
+    from gimb.sweep import load_sweep
+
+    try:
+        plan = load_sweep(case_file, sets, axes, name)
+    except ConfigError as exc:
+        fail_config(exc)
+    cl = sweep_command_line(case_file, sets, axes, name=name, jobs=jobs, scheduler=scheduler, force=force,
+                            rerun_failed=rerun_failed, fail_fast=fail_fast, runs_dir=runs_dir)
+    out = click.get_text_stream("stdout")
+    progress = None
+    failures = []
+    try:
+        with _sigterm_as_interrupt(), StudySession(plan, runs_dir, cl) as session:
+            todo = session.select(force=force, rerun_failed=rerun_failed)
+            c = session.counts()
+            n_jobs = min(jobs or default_jobs(), max(len(todo), 1))
+            where = f"scheduler {scheduler}" if scheduler else f"{n_jobs} local process(es)"
+            doing = f"running {len(todo)} on {where}" if todo else "nothing to run"
+            click.echo(f"study {plan.sweep.name}: {len(plan.points)} runs ({c['done']} done, "
+                       f"{c['failed']} failed, {c['pending']} pending); {doing}; folder {session.dir}")
+            tasks = [RunTask(r.id, session.case_of(r.id), str(r.folder), r.params, cl) for r in todo]
+            progress = Progress(len(tasks), out, tty=out.isatty())
+
+            def on_outcome(o):
+                run = session.record(o.id, o.status, o.wall_time, o.summary, o.error)
+                progress.finished(run.id, run.status, run.params, run.wall_time, run.error)
+                if run.status == FAILED:
+                    failures.append(run)
+
+            complete = True
+            if tasks:
+                window = len(tasks) if scheduler else 2 * n_jobs
+                with _executor(n_jobs, scheduler) as ex:
+                    progress.draw()
+                    complete = run_tasks(ex, tasks, on_outcome, window=window, fail_fast=fail_fast,
+                                         on_tick=progress.draw)
+            progress.close()
+    except StudyBusy as exc:
+        click.echo(f"gimb: error: {exc}", err=True)
+        sys.exit(EXIT_BUSY)
+    except ConfigError as exc:
+        fail_config(exc)
+    except KeyboardInterrupt:
+        if progress is not None:
+            progress.close()
+        click.echo("gimb: interrupted; finished runs are kept, run the same command again to do the rest",
+                   err=True)
+        sys.exit(EXIT_INTERRUPTED)
+
+    c = session.counts()
+    click.echo(f"study {plan.sweep.name}: {c['done']} done, {c['failed']} failed, {c['pending']} pending "
+               f"(this time: {progress.done} done, {progress.failed} failed) in {session.dir}")
+    for run in failures:
+        click.echo(f"  failed {run.id} {format_params(run.params)}: {run.error} ({run.error_path})")
+    earlier = c["failed"] - len(failures)
+    if earlier > 0:
+        click.echo(f"  {earlier} run(s) failed in an earlier session (retry them with --rerun-failed)")
+    if not complete:
+        click.echo("stopped at the first failure (--fail-fast)", err=True)
+    if c["failed"] or not complete:
+        sys.exit(EXIT_FAILED)
+
+
+@main.command()
+@click.argument("study_dir", type=click.Path(file_okay=False, path_type=Path))
+@click.option("--json", "as_json", is_flag=True, help="Print the study as one JSON object.")
+def status(study_dir, as_json):
+    """List the done, failed and pending runs of a study folder (runs/<study>)."""
+    from gimb.progress import format_params
+    from gimb.study import StudyError, load_study
+
+    try:
+        study = load_study(study_dir)
+    except (StudyError, ConfigError) as exc:
+        click.echo(f"gimb: error: {exc}", err=True)
+        sys.exit(EXIT_CONFIG)
+    counts = study.counts()
+    if as_json:
+        runs = [dict(r.record(), folder=str(r.folder)) for r in study.runs]
+        click.echo(json.dumps({"study": study.name, "path": str(study.path), "counts": counts,
+                               "runs": runs}))
+        return
+    click.echo(f"study {study.name} ({study.path}): {counts['total']} runs, {counts['done']} done, "
+               f"{counts['failed']} failed, {counts['pending']} pending")
+    for r in study.runs:
+        extra = ""
+        if r.status == "done" and r.summary is not None:
+            extra = f"  {r.summary.get('n_balances')} balances"
+        elif r.status == "failed":
+            extra = f"  {r.error}"
+        wall = "" if r.wall_time is None else f"  {r.wall_time:.2f} s"
+        click.echo(f"  {r.point:>4}  {r.id}  {r.status:<7} {format_params(r.params)}{extra}{wall}")

@@ -1,0 +1,401 @@
+"""Study folders: run ids, the manifest, locking, resume and the reading API.
+
+Layout of ``runs/<study>/``::
+
+    study.yaml        the sweep as written, the base case, the command line,
+                      gimb version, start and end times (and earlier sessions)
+    manifest.jsonl    one JSON object per run: id, point, params, status,
+                      wall_time, summary, error
+    .lock             held (fcntl.flock) by the one `gimb sweep` writing here
+    <id>/config.yaml  the resolved case of the run
+    <id>/result.h5    its HDF5 result (written atomically, status last)
+    <id>/log.txt      what the run did
+    <id>/error.txt    message and traceback, for a failed run
+
+A run is *done* when its ``result.h5`` is complete and carries the run's key
+(its id); that, not the manifest, is the source of truth, so the manifest can
+always be rebuilt from the run folders.  While a sweep runs, a line is appended
+to the manifest as each run ends (the last line for an id wins, a torn last line
+from a killed process is skipped); the manifest is rewritten with one line per
+run, atomically, when the sweep starts and ends.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import hashlib
+import json
+import os
+import socket
+from contextlib import contextmanager
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Iterator
+
+import yaml
+
+from gimb import __version__
+from gimb.config import parse_yaml, resolved
+from gimb.h5io import is_complete, read_attrs, read_summary
+
+STUDY_FILE = "study.yaml"
+MANIFEST = "manifest.jsonl"
+LOCK_FILE = ".lock"
+CONFIG = "config.yaml"
+RESULT = "result.h5"
+LOG = "log.txt"
+ERROR = "error.txt"
+
+DONE, FAILED, PENDING = "done", "failed", "pending"
+STATUSES = (DONE, FAILED, PENDING)
+
+# Labels that do not change a run's result, left out of its identity so that the
+# same physical point is the same run whatever the study calls it.
+LABEL_KEYS = ("name", "description")
+
+
+class StudyError(RuntimeError):
+    """A study folder that cannot be read or written."""
+
+
+class StudyBusy(StudyError):
+    """Another process holds the study's lock."""
+
+
+def now() -> str:
+    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+
+
+def canonical(case) -> str:
+    """The resolved case (labels left out) as canonical JSON."""
+    data = {k: v for k, v in resolved(case).items() if k not in LABEL_KEYS}
+    return json.dumps(data, sort_keys=True, separators=(",", ":"))
+
+
+def run_id(case, version: str = __version__) -> str:
+    """16 hex digits of the SHA-256 of the canonical case and the gimb version."""
+    text = f"{canonical(case)}\ngimb {version}"
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` under a temporary name and rename it into place."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run of a study.
+
+    ``params`` maps the swept dotted keys to this run's values; ``summary`` is
+    the run's summary dict (``None`` unless done), ``error`` its message (for a
+    failure) and ``wall_time`` its duration in s.
+    """
+
+    id: str
+    point: int
+    params: dict
+    status: str = PENDING
+    wall_time: float | None = None
+    summary: dict | None = None
+    error: str | None = None
+    folder: Path = field(default=Path("."), compare=False)
+
+    @property
+    def result_path(self) -> Path:
+        return self.folder / RESULT
+
+    @property
+    def config_path(self) -> Path:
+        return self.folder / CONFIG
+
+    @property
+    def log_path(self) -> Path:
+        return self.folder / LOG
+
+    @property
+    def error_path(self) -> Path:
+        return self.folder / ERROR
+
+    def record(self) -> dict:
+        """The manifest line of this run."""
+        return {"id": self.id, "point": self.point, "params": self.params, "status": self.status,
+                "wall_time": self.wall_time, "summary": self.summary, "error": self.error}
+
+
+@dataclass(frozen=True)
+class Study:
+    """A study folder as read by :func:`load_study`."""
+
+    path: Path
+    meta: dict
+    runs: tuple[Run, ...]
+
+    @property
+    def name(self) -> str:
+        return self.meta.get("name", self.path.name)
+
+    @property
+    def sweep(self) -> dict:
+        """The sweep section as written in the case file."""
+        return self.meta.get("sweep") or {}
+
+    @property
+    def base(self) -> dict:
+        """The base case (with ``--set`` overrides applied)."""
+        return self.meta.get("base") or {}
+
+    @property
+    def keys(self) -> tuple[str, ...]:
+        """The swept dotted keys, in expansion order."""
+        return tuple(self.meta.get("keys") or ())
+
+    def counts(self) -> dict:
+        out = {s: 0 for s in STATUSES}
+        for r in self.runs:
+            out[r.status] += 1
+        out["total"] = len(self.runs)
+        return out
+
+    def with_status(self, status: str) -> tuple[Run, ...]:
+        return tuple(r for r in self.runs if r.status == status)
+
+    def run(self, rid: str) -> Run:
+        for r in self.runs:
+            if r.id == rid:
+                return r
+        raise KeyError(rid)
+
+
+def read_manifest(path: Path) -> dict[str, dict]:
+    """Manifest records by id, the last line for an id winning; unreadable lines are skipped."""
+    records: dict[str, dict] = {}
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        return records
+    for line in text.splitlines():
+        try:
+            rec = json.loads(line)
+        except ValueError:
+            continue  # a line torn by a killed writer
+        if isinstance(rec, dict) and isinstance(rec.get("id"), str):
+            records[rec["id"]] = rec
+    return records
+
+
+def write_manifest(path: Path, runs) -> None:
+    atomic_write_text(path, "".join(json.dumps(r.record()) + "\n" for r in runs))
+
+
+def first_line(path: Path) -> str | None:
+    try:
+        with open(path) as f:
+            return f.readline().strip() or None
+    except OSError:
+        return None
+
+
+def disk_status(folder: Path, rid: str) -> str:
+    """done (complete result with key ``rid``), failed (an error file) or pending."""
+    if is_complete(folder / RESULT, rid):
+        return DONE
+    if (folder / ERROR).exists():
+        return FAILED
+    return PENDING
+
+
+def settle(run: Run, rec: dict | None) -> Run:
+    """``run`` with its status read from disk and what the manifest record knew added."""
+    status = disk_status(run.folder, run.id)
+    rec = rec or {}
+    if status == DONE:
+        summary, wall = rec.get("summary"), rec.get("wall_time")
+        if rec.get("status") != DONE or summary is None:
+            summary = read_summary(run.result_path)
+            summary["output"] = f"{run.id}/{RESULT}"
+            wall = read_attrs(run.result_path).get("wall_time")
+        return replace(run, status=DONE, summary=summary, wall_time=wall, error=None)
+    if status == FAILED:
+        error = rec.get("error") if rec.get("status") == FAILED else None
+        return replace(run, status=FAILED, summary=None, error=error or first_line(run.error_path),
+                       wall_time=rec.get("wall_time"))
+    return replace(run, status=PENDING, summary=None, error=None, wall_time=None)
+
+
+def read_meta(study_dir: Path) -> dict:
+    path = study_dir / STUDY_FILE
+    try:
+        meta = parse_yaml(path.read_text(), str(path))
+    except FileNotFoundError:
+        raise StudyError(f"{study_dir} is not a study folder (no {STUDY_FILE})") from None
+    if not isinstance(meta, dict):
+        raise StudyError(f"{path} is not a study description")
+    return meta
+
+
+def expected_runs(study_dir: Path, meta: dict) -> list[Run]:
+    """The study's runs re-expanded from ``study.yaml`` (when the manifest is gone)."""
+    from gimb.sweep import plan
+
+    p = plan(meta.get("base") or {}, meta.get("sweep") or {}, meta.get("name", study_dir.name),
+             axes=meta.get("axes_from_command_line") or (), name=meta.get("name"))
+    version = meta.get("gimb_version", __version__)
+    return [Run(id=run_id(pt.case, version), point=pt.index, params=pt.params,
+                folder=study_dir / run_id(pt.case, version)) for pt in p.points]
+
+
+def load_study(path: str | Path) -> Study:
+    """Read a study folder: its description, and each run with its status checked on disk.
+
+    Safe to call while a sweep writes to the folder.
+    """
+    study_dir = Path(path)
+    meta = read_meta(study_dir)
+    records = read_manifest(study_dir / MANIFEST)
+    n_points = meta.get("n_points")
+    if records and (n_points is None or len(records) >= n_points):
+        runs = [Run(id=rid, point=int(rec.get("point", -1)), params=rec.get("params") or {},
+                    folder=study_dir / rid) for rid, rec in records.items()]
+        runs.sort(key=lambda r: r.point)
+    else:
+        runs = expected_runs(study_dir, meta)
+    return Study(path=study_dir, meta=meta, runs=tuple(settle(r, records.get(r.id)) for r in runs))
+
+
+@contextmanager
+def study_lock(study_dir: Path) -> Iterator[None]:
+    """Hold the study's lock; the OS releases it if the process dies.
+
+    Raises
+    ------
+    StudyBusy
+        Another process holds it.
+    """
+    import fcntl
+
+    path = study_dir / LOCK_FILE
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        holder = os.pread(fd, 200, 0).decode(errors="replace").strip() or "another process"
+        os.close(fd)
+        raise StudyBusy(f"study {study_dir} is in use by another `gimb sweep` ({holder}); "
+                        "wait for it to finish or stop it, then run again") from None
+    try:
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"pid {os.getpid()} on {socket.gethostname()} since {now()}\n".encode(), 0)
+        yield
+    finally:
+        os.ftruncate(fd, 0)
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        os.close(fd)
+
+
+class StudySession:
+    """The writing side of a study folder during one ``gimb sweep``.
+
+    Use as a context manager: entering takes the lock, settles every point's
+    status from disk, writes ``study.yaml`` and a fresh manifest; :meth:`record`
+    appends a line as each run ends; leaving rewrites the manifest with one line
+    per run, stamps the end time and releases the lock.
+    """
+
+    def __init__(self, plan, runs_dir: str | Path, command_line: str = ""):
+        self.plan = plan
+        self.dir = Path(runs_dir).absolute() / plan.sweep.name
+        self.command_line = command_line
+        self.runs: dict[str, Run] = {}
+        self.meta: dict = {}
+        self._lock = None
+        self._fh = None
+
+    def __enter__(self) -> "StudySession":
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self._lock = study_lock(self.dir)
+        self._lock.__enter__()
+        try:
+            self._open()
+        except BaseException:
+            self._lock.__exit__(None, None, None)
+            raise
+        return self
+
+    def _open(self) -> None:
+        old_meta = read_meta(self.dir) if (self.dir / STUDY_FILE).exists() else {}
+        records = read_manifest(self.dir / MANIFEST)
+        for pt in self.plan.points:
+            rid = run_id(pt.case)
+            run = Run(id=rid, point=pt.index, params=pt.params, folder=self.dir / rid)
+            self.runs[rid] = settle(run, records.get(rid))
+        history = list(old_meta.get("history") or [])
+        self.meta = {
+            "name": self.plan.sweep.name,
+            "source": self.plan.source,
+            "sweep": self.plan.sweep_raw,
+            "axes_from_command_line": list(self.plan.axis_overrides),
+            "sets": list(self.plan.sets),
+            "base": self.plan.base,
+            "keys": list(self.plan.sweep.keys),
+            "n_points": len(self.plan.points),
+            "command_line": self.command_line,
+            "gimb_version": __version__,
+            "start_time": now(),
+            "end_time": None,
+            "history": history,
+        }
+        self._write_meta()
+        write_manifest(self.dir / MANIFEST, self.runs.values())
+        self._fh = open(self.dir / MANIFEST, "a")
+
+    def _write_meta(self) -> None:
+        atomic_write_text(self.dir / STUDY_FILE, yaml.safe_dump(self.meta, sort_keys=False))
+
+    def select(self, force: bool = False, rerun_failed: bool = False) -> list[Run]:
+        """The runs to execute: pending ones, failed ones too with ``rerun_failed``, all with ``force``."""
+        wanted = set(STATUSES) if force else {PENDING, FAILED} if rerun_failed else {PENDING}
+        return [r for r in self.runs.values() if r.status in wanted]
+
+    def case_of(self, rid: str):
+        return self.plan.points[self.runs[rid].point].case
+
+    def record(self, rid: str, status: str, wall_time: float | None, summary: dict | None,
+               error: str | None) -> Run:
+        """Note the end of a run and append its manifest line."""
+        if summary is not None:
+            summary = dict(summary, output=f"{rid}/{RESULT}")
+        run = replace(self.runs[rid], status=status, wall_time=wall_time, summary=summary, error=error)
+        self.runs[rid] = run
+        self._fh.write(json.dumps(run.record()) + "\n")
+        self._fh.flush()
+        return run
+
+    def counts(self) -> dict:
+        out = {s: 0 for s in STATUSES}
+        for r in self.runs.values():
+            out[r.status] += 1
+        return out
+
+    def __exit__(self, *exc) -> None:
+        try:
+            if self._fh is not None:
+                self._fh.close()
+            # The disk is the truth: a run a worker finished after an interrupt counts.
+            self.runs = {rid: settle(r, r.record()) for rid, r in self.runs.items()}
+            write_manifest(self.dir / MANIFEST, self.runs.values())
+            self.meta["end_time"] = now()
+            counts = self.counts()
+            self.meta["history"].append({"command_line": self.command_line,
+                                         "start_time": self.meta["start_time"],
+                                         "end_time": self.meta["end_time"],
+                                         "interrupted": exc[0] is not None, **counts})
+            self._write_meta()
+        finally:
+            self._lock.__exit__(None, None, None)
