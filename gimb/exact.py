@@ -279,16 +279,25 @@ class StVenantSolution:
 
     # --- the struck end and the impactor -------------------------------------------------
     def _phase(self, t, left):
+        """Dimensionless time, contact flag and the free-flight state of the phase holding ``t``.
+
+        Before the impact (t < 0, and the left-hand limit at t = 0) the impactor
+        flies freely at ``v0`` toward the bar at rest.
+        """
         th = np.asarray(t, dtype=float) / self.T
         left = np.broadcast_to(np.asarray(left, dtype=bool), th.shape)
         k = np.where(left, np.searchsorted(self.phase_starts, th, "left"),
                      np.searchsorted(self.phase_starts, th, "right")) - 1
-        return th, np.maximum(k, 0)
+        before = k < 0
+        k = np.maximum(k, 0)
+        contact = self.phase_contact[k] & ~before
+        u = np.where(before, th, self.phase_u[k] + self.phase_v[k] * (th - self.phase_starts[k]))
+        v = np.where(before, 1.0, self.phase_v[k])
+        return contact, u, v
 
     def in_contact(self, t, left=False) -> np.ndarray:
         """Whether impactor and bar touch at ``t`` (bool, shape of ``t``)."""
-        _, k = self._phase(t, left)
-        return self.phase_contact[k]
+        return self._phase(t, left)[0]
 
     def contact_stress(self, t, left=False) -> np.ndarray:
         """Compressive contact stress s(t) = -E du/dx at x = 0, Pa (zero while apart)."""
@@ -304,14 +313,13 @@ class StVenantSolution:
 
     def impactor_velocity(self, t, left=False) -> np.ndarray:
         """Impactor velocity v_m, m/s (positive toward the clamp)."""
-        th, k = self._phase(t, left)
-        return np.where(self.phase_contact[k], self.free_end_velocity(t, left), self.v0 * self.phase_v[k])
+        contact, _, v = self._phase(t, left)
+        return np.where(contact, self.free_end_velocity(t, left), self.v0 * v)
 
     def impactor_displacement(self, t, left=False) -> np.ndarray:
         """Impactor displacement u_m, m, from its position at t = 0."""
-        th, k = self._phase(t, left)
-        free = self.v0 * self.T * (self.phase_u[k] + self.phase_v[k] * (th - self.phase_starts[k]))
-        return np.where(self.phase_contact[k], self.free_end_displacement(t, left), free)
+        contact, u, _ = self._phase(t, left)
+        return np.where(contact, self.free_end_displacement(t, left), self.v0 * self.T * u)
 
     # --- fields along the bar -----------------------------------------------------------
     def _args(self, x, t, left):
