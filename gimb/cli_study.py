@@ -92,7 +92,7 @@ def sweep(case_file, sets, axes, name, jobs, scheduler, force, rerun_failed, fai
         fail_config(exc)
     cl = sweep_command_line(case_file, sets, axes, name=name, jobs=jobs, scheduler=scheduler, force=force,
                             rerun_failed=rerun_failed, fail_fast=fail_fast, runs_dir=runs_dir)
-    out = click.get_text_stream("stdout")
+    out = sys.stdout
     progress = None
     failures = []
     try:

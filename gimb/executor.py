@@ -18,6 +18,7 @@ import concurrent.futures as cf
 import multiprocessing
 import os
 import socket
+import threading
 import time
 import traceback
 import warnings
@@ -73,6 +74,22 @@ def _remove_stale_partials(folder: Path) -> None:
             tmp.unlink(missing_ok=True)
 
 
+@contextmanager
+def _recorded_warnings() -> Iterator[list]:
+    """Record warnings into the run's log when that is safe.
+
+    ``warnings.catch_warnings`` swaps process-wide state, so it is used only in
+    a main thread (a process pool's worker); threaded workers (a Dask worker with
+    several threads) leave warnings to the worker's own logging.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield []
+        return
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        yield caught
+
+
 def failure_text(message: str, tb: str) -> str:
     return f"{message}\n\n{tb}"
 
@@ -93,8 +110,7 @@ def execute_run(task: RunTask) -> RunOutcome:
         log.write(f"{now()} run {task.id} ({shown}) started, pid {os.getpid()} on {socket.gethostname()}\n")
         log.flush()
         try:
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always")
+            with _recorded_warnings() as caught:
                 summary = run_case(task.case, folder / RESULT, command_line=task.command_line,
                                    run_key=task.id)
             for w in caught:
