@@ -1,0 +1,10 @@
+# Figures 2, 3 and the exact-solution rows: St Venant's solution for the paper's bar and impactor.
+case: bar
+name: exact
+solver: exact
+bar: {young_modulus: 2.1e11, density: 7.9e3, length: 0.3, area: 9.0e-4, n_elements: 30, mass_matrix: consistent}
+impactor: {mass: 2.133, velocity: 1.0}
+coordinates: {kind: nodal}
+impact: {restitution: 1.0}
+integrator: {method: newmark, gamma: 0.5, beta: 0.25, time_step: 1.0e-7, end_time: 6.0e-4}
+output: {points: 4001}
