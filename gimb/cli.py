@@ -127,3 +127,4 @@ def modes(case_file, sets, count, as_json):
     for r in rows:
         click.echo(f"{r['mode']:>4}  {r['omega']:>14.6g}  {r['frequency']:>12.6g}  {r['type']}")
 from gimb import cli_study  # noqa: E402,F401
+from gimb import cli_report  # noqa: E402,F401
