@@ -5,4 +5,4 @@ bar: {young_modulus: 2.1e11, density: 7.9e3, length: 0.3, area: 9.0e-4, n_elemen
 impactor: {mass: 2.133, velocity: 1.0}
 coordinates: {kind: nodal}
 impact: {restitution: 1.0}
-integrator: {method: newmark, gamma: 0.5, beta: 0.25, time_step: 1.0e-6, end_time: 4.0e-4}
+integrator: {method: newmark, gamma: 0.5, beta: 0.25, time_step: 1.0e-6, end_time: 6.0e-4}

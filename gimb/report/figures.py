@@ -67,16 +67,36 @@ def plot_exact_displacements(t, u_m, u_f, periods=(), number=2, caption=CAPTIONS
     periods : list of dict
         Contact periods (``start``, ``end`` in s), shaded.
     """
-    fig, ax = plt.subplots(figsize=(7, 4.2), layout="constrained")
-    _shade_periods(ax, periods)
-    ax.plot(t * US, u_f * MM, "-", color="C0", label="free-contact section of the bar")
-    ax.plot(t * US, u_m * MM, "--", color="C3", label="rigid body (impactor)")
-    ax.set_xlabel("time t (µs)")
-    ax.set_ylabel("displacement u (mm)")
-    ax.legend(loc="best", fontsize=8)
-    ax.grid(alpha=0.3)
+    two = len(periods or []) > 1
+    fig, axes = plt.subplots(1, 2 if two else 1, figsize=(9 if two else 7, 4.2), layout="constrained",
+                             squeeze=False)
+    axes = axes[0]
+    for ax in axes:
+        _shade_periods(ax, periods)
+        ax.plot(t * US, u_f * MM, "-", color="C0", label="free-contact section of the bar")
+        ax.plot(t * US, u_m * MM, "--", color="C3", label="rigid body (impactor)")
+        ax.set_xlabel("time t (µs)")
+        ax.set_ylabel("displacement u (mm)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="best", fontsize=8)
+    axes[0].set_title("whole impact", fontsize=9)
+    if two:
+        _zoom(axes[1], t, np.concatenate([u_f, u_m]) * MM, np.concatenate([t, t]), periods[1])
+        axes[1].set_title("second period of contact", fontsize=9)
     _title(fig, number, caption)
     return fig
+
+
+def _zoom(ax, t, y, ty, period) -> None:
+    """Limit ``ax`` to a window of a few durations around ``period`` (``y`` sampled at ``ty``)."""
+    pad = max(period["end"] - period["start"], 1e-7)
+    lo, hi = period["start"] - 3 * pad, period["end"] + 3 * pad
+    ax.set_xlim(lo * US, hi * US)
+    inside = (ty >= lo) & (ty <= hi)
+    if inside.any():
+        a, b = float(np.min(y[inside])), float(np.max(y[inside]))
+        m = 0.1 * (b - a or 1.0)
+        ax.set_ylim(a - m, b + m)
 
 
 def plot_exact_stress(t, sigma, periods=(), sigma0=None, number=3, caption=CAPTIONS[3]) -> Figure:
@@ -108,13 +128,7 @@ def plot_exact_stress(t, sigma, periods=(), sigma0=None, number=3, caption=CAPTI
     axes[0].legend(loc="best", fontsize=8)
     axes[0].set_title("whole impact", fontsize=9)
     if two:
-        p = periods[1]
-        pad = max(p["end"] - p["start"], 1e-7)
-        lo, hi = p["start"] - 2 * pad, p["end"] + 2 * pad
-        axes[1].set_xlim(lo * US, hi * US)
-        inside = (t >= lo) & (t <= hi)
-        top = float(np.max(sigma[inside])) if inside.any() else 1.0
-        axes[1].set_ylim(-0.05 * top * MPA, 1.2 * top * MPA)
+        _zoom(axes[1], t, sigma * MPA, t, periods[1])
         axes[1].set_title("second period of contact", fontsize=9)
     _title(fig, number, caption)
     return fig
@@ -164,6 +178,8 @@ def plot_stress_vs_impulses(t_exact, sigma, balance_t, balance_H, time_step, are
     h = balance_H / (area * time_step) * MPA
     ax.vlines(balance_t * US, 0, h, color="C1", lw=1)
     ax.plot(balance_t * US, h, "o", color="C1", ms=3, label=f"balance impulse H / (A Δt), numerical ({label})")
+    if len(balance_t):
+        ax.set_xlim(-0.05 * balance_t[-1] * US, 1.3 * balance_t[-1] * US)
     ax.set_xlabel("time t (µs)")
     ax.set_ylabel("contact stress σ, H / (A Δt) (MPa)")
     ax.legend(loc="best", fontsize=8)
