@@ -194,17 +194,34 @@ def default_jobs() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+def _watch_parent(parent: int, every: float = 0.5) -> None:
+    """Worker initializer: exit as soon as the sweep process that started us is gone.
+
+    A killed parent (kill -9) cannot stop its pool, and idle workers would wait
+    for work forever; a run cut short leaves only a temporary file.
+    """
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(every)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="gimb-parent-watch", daemon=True).start()
+
+
 @contextmanager
 def process_executor(jobs: int) -> Iterator[cf.Executor]:
     """A pool of ``jobs`` local processes.
 
     Workers are spawned (not forked), so they inherit no lock or open file of
-    the parent.  On an exception (Ctrl-C included) queued runs are cancelled and
-    the workers terminated at once: a run cut short leaves only a temporary file
-    that can never pass for a result.
+    the parent, and they exit when the parent dies.  On an exception (Ctrl-C
+    included) queued runs are cancelled and the workers terminated at once: a
+    run cut short leaves only a temporary file that can never pass for a result.
+    As with any spawned pool, a script that calls this must guard its entry
+    point with ``if __name__ == "__main__":``.
     """
     before = set(multiprocessing.active_children())
-    ex = cf.ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"))
+    ex = cf.ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"),
+                                initializer=_watch_parent, initargs=(os.getpid(),))
     try:
         yield ex
     except BaseException:
