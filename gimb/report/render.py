@@ -21,7 +21,7 @@ LEGEND = ("Each cell: gimb / paper, then the deviation Δ = gimb − paper in th
           "the paper. ✓ gimb rounds to the printed value (ensembles: the printed value lies within the "
           "ensemble's range), ≈ within one unit of the last printed digit, ✗ further apart. Ensembles show "
           "mean ± standard deviation [min, max] over n runs and how many standard deviations (σ) the paper's "
-          "value lies from the mean. ⚑ marks a printed value the analysis shows inconsistent.")
+          "value lies above (+) or below (−) the mean. ⚑ marks a printed value the analysis shows inconsistent.")
 
 
 def _decimals(printed: str) -> tuple[int, int | None]:
@@ -83,8 +83,8 @@ def reproduced_text(cell: Cell) -> str:
     dist = cell.distribution
     if dist is None:
         return fmt(cell.reproduced, cell)
-    return (f"{fmt(dist.mean, cell, 2)} ± {fmt(dist.std, cell, 2)} "
-            f"[{fmt(dist.min, cell, 2)}, {fmt(dist.max, cell, 2)}] n={dist.n}")
+    return (f"{fmt(dist.mean, cell)} ± {fmt(dist.std, cell)} "
+            f"[{fmt(dist.min, cell)}, {fmt(dist.max, cell)}] n={dist.n}")
 
 
 def flag_labels(built: BuiltTable) -> dict[int, str]:
