@@ -11,7 +11,7 @@ import json
 import shlex
 import signal
 import sys
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 
 import click
@@ -55,14 +55,6 @@ def sweep_command_line(case_file, sets=(), axes=(), **options) -> str:
     return " ".join(shlex.quote(w) for w in words)
 
 
-def _executor(jobs: int, scheduler: str | None):
-    from gimb.executor import dask_executor, process_executor
-
-    if scheduler is not None:
-        return dask_executor(scheduler)
-    return process_executor(jobs)
-
-
 @main.command()
 @click.argument("case_file", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--set", "sets", multiple=True, metavar="KEY.PATH=VALUE",
@@ -81,7 +73,7 @@ def _executor(jobs: int, scheduler: str | None):
               show_default=True, help="Folder holding the study folders.")
 def sweep(case_file, sets, axes, name, jobs, scheduler, force, rerun_failed, fail_fast, runs_dir):
     """Run every point of a case file's sweep section into runs/<study>/."""
-    from gimb.executor import RunTask, default_jobs, run_tasks
+    from gimb.executor import RunTask, dask_executor, default_jobs, process_executor, run_tasks
     from gimb.progress import Progress, format_params
     from gimb.study import FAILED, StudyBusy, StudySession
     from gimb.sweep import load_sweep
@@ -96,7 +88,12 @@ def sweep(case_file, sets, axes, name, jobs, scheduler, force, rerun_failed, fai
     progress = None
     failures = []
     try:
-        with _sigterm_as_interrupt(), StudySession(plan, runs_dir, cl) as session:
+        with ExitStack() as stack:
+            stack.enter_context(_sigterm_as_interrupt())
+            # Connect to a scheduler before touching the study; local workers are
+            # entered last so that they are stopped before the study is closed.
+            ex = stack.enter_context(dask_executor(scheduler)) if scheduler else None
+            session = stack.enter_context(StudySession(plan, runs_dir, cl))
             todo = session.select(force=force, rerun_failed=rerun_failed)
             c = session.counts()
             n_jobs = min(jobs or default_jobs(), max(len(todo), 1))
@@ -115,11 +112,12 @@ def sweep(case_file, sets, axes, name, jobs, scheduler, force, rerun_failed, fai
 
             complete = True
             if tasks:
+                if ex is None:
+                    ex = stack.enter_context(process_executor(n_jobs))
                 window = len(tasks) if scheduler else 2 * n_jobs
-                with _executor(n_jobs, scheduler) as ex:
-                    progress.draw()
-                    complete = run_tasks(ex, tasks, on_outcome, window=window, fail_fast=fail_fast,
-                                         on_tick=progress.draw)
+                progress.draw()
+                complete = run_tasks(ex, tasks, on_outcome, window=window, fail_fast=fail_fast,
+                                     on_tick=progress.draw)
             progress.close()
     except StudyBusy as exc:
         click.echo(f"gimb: error: {exc}", err=True)
