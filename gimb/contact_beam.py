@@ -137,6 +137,9 @@ class BalanceRecord:
         ``l_q q'``, m/s.
     kinetic_energy_jump : float
         Change of the system's kinetic energy, J.
+    contact_moment : float
+        ``theta`` component of ``l_q^T H``: the contact impulse's moment about
+        the joint, N*m*s.
     """
 
     t: float
@@ -150,6 +153,7 @@ class BalanceRecord:
     normal_velocity_before: float
     normal_velocity_after: float
     kinetic_energy_jump: float
+    contact_moment: float
 
 
 def balance(m: RotatingBeamModel, t: float, q: np.ndarray, v: np.ndarray, restitution: float) -> BalanceRecord:
@@ -169,4 +173,5 @@ def balance(m: RotatingBeamModel, t: float, q: np.ndarray, v: np.ndarray, restit
     gap = float(state_kinematics(m, q, v).gap[0])
     return BalanceRecord(t=t, H=b.H, H_lambda=b.H_lambda, dv=b.dv, joint_impulse=P, torque_impulse=torque,
                          torque_impulse_cg=torque_cg, gap=gap, normal_velocity_before=b.normal_velocity_before,
-                         normal_velocity_after=b.normal_velocity_after, kinetic_energy_jump=dKE)
+                         normal_velocity_after=b.normal_velocity_after, kinetic_energy_jump=dKE,
+                         contact_moment=float(l_q[THETA] * b.H))

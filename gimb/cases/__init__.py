@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
-from gimb.cases import bar
+from gimb.cases import bar, rotating_beam
 
 
 @dataclass(frozen=True)
@@ -21,4 +21,5 @@ class CaseType:
 
 CASES: dict[str, CaseType] = {
     "bar": CaseType(bar.parse, bar.solve, bar.modes),
+    "rotating_beam": CaseType(rotating_beam.parse, rotating_beam.solve, rotating_beam.modes),
 }

@@ -1,0 +1,239 @@
+"""The rotating-beam case (section 5.2): schema of its case file, solver and mode listing.
+
+.. code-block:: yaml
+
+    case: rotating_beam
+    beam: {young_modulus: 2.1e11, density: 7.9e3, length: 0.3, width: 0.06, thickness: 0.008,
+           n_elements: 15, mass_matrix: consistent, geometric_stiffening: false}
+    rigid_body: {mass: 1.138, velocity: -0.0574, initial_gap: 1.0e-6}
+    drive: {angular_velocity: 3.142, constraint: true}
+    coordinates: {kind: modal, n_modes: 10}     # or {kind: nodal}, {kind: rigid}
+    impact: {restitution: 1.0, tolerance: 1.0e-6, calls_after_impact: 0, detection: locate}
+    integrator: {path: prescribed, time_step: 1.0e-6, end_time: 0.03}
+
+``thickness`` is the section's dimension in the plane of rotation (bending
+about the thin direction, ``I = width thickness^3 / 12``).  ``velocity`` is the
+mass's velocity along y (the tip moves at ``+omega L``), ``initial_gap`` its
+normal distance ahead of the tip at ``t = 0``.  ``integrator.path``:
+``prescribed`` (default; exact modal propagation under the drive, method
+``exact``) or ``general`` (eqs. 1-3 with Runge-Kutta, method ``rk4``; needed
+when ``drive.constraint`` is false).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from gimb import schema as S
+from gimb.impact_logic import DETECTIONS
+from gimb.rotating_sim import PATHS
+from gimb.schema import ConfigError
+
+TOP_KEYS = frozenset({"case", "name", "description", "beam", "rigid_body", "drive", "coordinates", "impact",
+                      "integrator", "output"})
+METHODS = {"prescribed": "exact", "general": "rk4"}
+
+
+@dataclass(frozen=True)
+class BeamSpec:
+    young_modulus: float
+    density: float
+    length: float
+    width: float
+    thickness: float
+    n_elements: int
+    mass_matrix: str
+    geometric_stiffening: bool
+
+
+@dataclass(frozen=True)
+class RigidBodySpec:
+    mass: float
+    velocity: float
+    initial_gap: float
+
+
+@dataclass(frozen=True)
+class DriveSpec:
+    angular_velocity: float
+    constraint: bool
+
+
+@dataclass(frozen=True)
+class CoordinatesSpec:
+    kind: str
+    n_modes: int | None
+
+
+@dataclass(frozen=True)
+class ImpactSpec:
+    restitution: float
+    tolerance: float
+    calls_after_impact: int
+    detection: str
+    max_balances: int
+
+
+@dataclass(frozen=True)
+class IntegratorSpec:
+    path: str
+    method: str
+    time_step: float
+    end_time: float
+    projection: bool
+
+
+@dataclass(frozen=True)
+class OutputSpec:
+    every: int
+    coordinates: bool
+
+
+@dataclass(frozen=True)
+class RotatingBeamCase:
+    case: str
+    name: str | None
+    description: str | None
+    beam: BeamSpec
+    rigid_body: RigidBodySpec
+    drive: DriveSpec
+    coordinates: CoordinatesSpec
+    impact: ImpactSpec
+    integrator: IntegratorSpec
+    output: OutputSpec
+
+
+def _beam(raw) -> BeamSpec:
+    p = "beam"
+    d = S.section(raw, p, {"young_modulus", "density", "length", "width", "thickness", "n_elements",
+                           "mass_matrix", "geometric_stiffening"})
+    return BeamSpec(
+        young_modulus=S.number(d, "young_modulus", p, positive=True),
+        density=S.number(d, "density", p, positive=True),
+        length=S.number(d, "length", p, positive=True),
+        width=S.number(d, "width", p, positive=True),
+        thickness=S.number(d, "thickness", p, positive=True),
+        n_elements=S.integer(d, "n_elements", p, low=1, high=2000),
+        mass_matrix=S.choice(d, "mass_matrix", p, ("consistent", "lumped"), default="consistent"),
+        geometric_stiffening=S.boolean(d, "geometric_stiffening", p, default=False),
+    )
+
+
+def _drive(raw) -> DriveSpec:
+    p = "drive"
+    d = S.section(raw, p, {"angular_velocity", "constraint"})
+    w = S.number(d, "angular_velocity", p, positive=True)
+    return DriveSpec(angular_velocity=w, constraint=S.boolean(d, "constraint", p, default=True))
+
+
+def _rigid_body(raw, beam: BeamSpec, drive: DriveSpec) -> RigidBodySpec:
+    p = "rigid_body"
+    d = S.section(raw, p, {"mass", "velocity", "initial_gap"})
+    v = S.number(d, "velocity", p)
+    tip = drive.angular_velocity * beam.length
+    if not tip - v > 0:
+        raise ConfigError("rigid_body.velocity", d["velocity"],
+                          f"a velocity below the tip's omega L = {tip:g} m/s (the tip must strike the body)")
+    gap = S.number(d, "initial_gap", p, positive=True)
+    if gap >= beam.length:
+        raise ConfigError("rigid_body.initial_gap", d["initial_gap"],
+                          f"a gap smaller than beam.length = {beam.length:g} m (start a little before contact)")
+    return RigidBodySpec(mass=S.number(d, "mass", p, positive=True), velocity=v, initial_gap=gap)
+
+
+def _coordinates(raw, n_free: int, n_elements: int) -> CoordinatesSpec:
+    p = "coordinates"
+    d = S.section(raw, p, {"kind", "n_modes"})
+    kind = S.choice(d, "kind", p, ("modal", "nodal", "rigid"))
+    if kind != "modal":
+        if d.get("n_modes") is not None:
+            raise ConfigError("coordinates.n_modes", d["n_modes"], f"no n_modes with kind: {kind}")
+        return CoordinatesSpec(kind, None)
+    n_modes = S.integer(d, "n_modes", p, low=1)
+    if n_modes > n_free:
+        raise ConfigError("coordinates.n_modes", n_modes,
+                          f"at most the {n_free} free degrees of freedom of beam.n_elements = {n_elements}")
+    return CoordinatesSpec(kind, n_modes)
+
+
+def _impact(raw) -> ImpactSpec:
+    p = "impact"
+    d = S.section(raw, p, {"restitution", "tolerance", "calls_after_impact", "detection", "max_balances"})
+    return ImpactSpec(
+        restitution=S.number(d, "restitution", p, default=1.0, low=0.0, high=1.0),
+        tolerance=S.number(d, "tolerance", p, default=1.0e-6, positive=True),
+        calls_after_impact=S.integer(d, "calls_after_impact", p, default=0, low=0, high=10_000_000),
+        detection=S.choice(d, "detection", p, DETECTIONS, default="locate"),
+        max_balances=S.integer(d, "max_balances", p, default=10_000, low=1),
+    )
+
+
+def _integrator(raw, drive: DriveSpec) -> IntegratorSpec:
+    p = "integrator"
+    d = S.section(raw, p, {"path", "method", "time_step", "end_time", "projection"})
+    path = S.choice(d, "path", p, PATHS, default="prescribed")
+    method = S.choice(d, "method", p, (METHODS[path],), default=METHODS[path])
+    if path == "prescribed" and not drive.constraint:
+        raise ConfigError("integrator.path", d.get("path", "prescribed"),
+                          "general when drive.constraint is false (the prescribed path needs the drive)")
+    spec = IntegratorSpec(path=path, method=method,
+                          time_step=S.number(d, "time_step", p, positive=True),
+                          end_time=S.number(d, "end_time", p, positive=True),
+                          projection=S.boolean(d, "projection", p, default=True))
+    if spec.time_step > spec.end_time:
+        raise ConfigError("integrator.time_step", d["time_step"],
+                          f"a step no longer than integrator.end_time = {spec.end_time:g} s")
+    if spec.end_time / spec.time_step > 1e9:
+        raise ConfigError("integrator.time_step", d["time_step"], "at most 1e9 steps up to integrator.end_time")
+    return spec
+
+
+def _output(raw) -> OutputSpec:
+    p = "output"
+    d = S.section(raw, p, {"every", "coordinates"}, required=False)
+    return OutputSpec(every=S.integer(d, "every", p, default=10, low=1),
+                      coordinates=S.boolean(d, "coordinates", p, default=False))
+
+
+def parse(raw: dict) -> RotatingBeamCase:
+    """Validate a raw ``case: rotating_beam`` mapping (see the module docstring)."""
+    S.section(raw, "", TOP_KEYS)
+    name = raw.get("name")
+    if name is not None and (not isinstance(name, str) or not name.strip()):
+        raise ConfigError("name", name, "a non-empty string")
+    desc = raw.get("description")
+    if desc is not None and not isinstance(desc, str):
+        raise ConfigError("description", desc, "a string")
+    beam = _beam(raw.get("beam", S.MISSING))
+    drive = _drive(raw.get("drive", S.MISSING))
+    return RotatingBeamCase(
+        case="rotating_beam", name=name, description=desc, beam=beam,
+        rigid_body=_rigid_body(raw.get("rigid_body", S.MISSING), beam, drive), drive=drive,
+        coordinates=_coordinates(raw.get("coordinates", S.MISSING), 3 * beam.n_elements, beam.n_elements),
+        impact=_impact(raw.get("impact", S.MISSING)),
+        integrator=_integrator(raw.get("integrator", S.MISSING), drive),
+        output=_output(raw.get("output", S.MISSING)),
+    )
+
+
+def solve(case: RotatingBeamCase):
+    """Run the case; returns a :class:`~gimb.results.RunOutput`."""
+    from gimb.cases.rotating_beam_gimb import solve_rotating
+
+    return solve_rotating(case)
+
+
+def modes(case: RotatingBeamCase, n: int | None = None) -> list[dict]:
+    """Natural frequencies of the case's clamped FE beam with the type of each mode (axial / bending)."""
+    from gimb.beam import assemble_clamped, mode_types
+    from gimb.reduction import lowest_modes
+
+    b = case.beam
+    A, I = b.width * b.thickness, b.width * b.thickness ** 3 / 12.0
+    beam = assemble_clamped(b.young_modulus, b.density, b.length, A, I, b.n_elements, b.mass_matrix)
+    count = min(n or beam.n, beam.n)
+    omega, Phi = lowest_modes(beam.K, beam.M, count)
+    return [{"mode": i + 1, "omega": float(w), "frequency": float(w / (2 * np.pi)), "type": t}
+            for i, (w, t) in enumerate(zip(omega, mode_types(beam.M, Phi)))]
