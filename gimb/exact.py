@@ -122,8 +122,17 @@ def _moments(tau: np.ndarray, b: float, n: int) -> np.ndarray:
 
 
 def _exp_poly_integral(c: np.ndarray, b: float, tau: float) -> float:
-    """``int_0^tau exp(-b s) sum_k c_k s^k ds``."""
-    return float(_moments(np.array(tau), b, len(c)) @ c)
+    """``int_0^tau exp(-b s) sum_k c_k s^k ds`` (the series of :func:`_moments`, one scalar ``tau``)."""
+    x, total = b * tau, 0.0
+    for k, ck in enumerate(c):
+        term = 1.0 / (k + 1)
+        s, j = term, 0
+        while term > 1e-17 * s:
+            j += 1
+            term *= x / (k + 1 + j)
+            s += term
+        total += ck * tau ** (k + 1) * s
+    return total * math.exp(-x)
 
 
 def _real_roots(c: np.ndarray, h: float) -> list[float]:
