@@ -234,7 +234,8 @@ def test_second_contact_agrees_with_two_independent_methods(second_contacts):
     """Figures 2-3, second period (alpha = 1): gap 0.59079 T, initial = maximum stress 0.30508 sigma0,
     duration 0.038220 T, final velocity -0.69888 v0, to the accuracy of each reference."""
     exact, delay, chain = second_contacts
-    print("\nsecond contact, exact:", exact, "\n  delay grid:", delay, "\n  lumped chain:", chain)
+    for name, d in (("exact", exact), ("delay grid", delay), ("lumped chain", chain)):
+        print(f"\nsecond contact, {name}: " + ", ".join(f"{k} {float(v):.6f}" for k, v in d.items()), end="")
     for key in exact:
         assert exact[key] == pytest.approx(delay[key], abs=DELAY_TOL), key
         assert exact[key] == pytest.approx(chain[key], abs=CHAIN_TOL), key
