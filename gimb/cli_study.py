@@ -73,7 +73,8 @@ def sweep_command_line(case_file, sets=(), axes=(), **options) -> str:
               show_default=True, help="Folder holding the study folders.")
 def sweep(case_file, sets, axes, name, jobs, scheduler, force, rerun_failed, fail_fast, runs_dir):
     """Run every point of a case file's sweep section into runs/<study>/."""
-    from gimb.executor import RunTask, dask_executor, default_jobs, process_executor, run_tasks
+    from gimb.executor import (BROKEN, FAIL_FAST, FINISHED, RunTask, dask_executor, default_jobs,
+                               process_executor, run_tasks)
     from gimb.progress import Progress, format_params
     from gimb.study import FAILED, StudyBusy, StudySession
     from gimb.sweep import load_sweep
@@ -110,13 +111,13 @@ def sweep(case_file, sets, axes, name, jobs, scheduler, force, rerun_failed, fai
                 if run.status == FAILED:
                     failures.append(run)
 
-            complete = True
+            reason = FINISHED
             if tasks:
                 if ex is None:
                     ex = stack.enter_context(process_executor(n_jobs))
                 window = len(tasks) if scheduler else 2 * n_jobs
                 progress.draw()
-                complete = run_tasks(ex, tasks, on_outcome, window=window, fail_fast=fail_fast,
+                reason = run_tasks(ex, tasks, on_outcome, window=window, fail_fast=fail_fast,
                                      on_tick=progress.draw)
             progress.close()
     except StudyBusy as exc:
@@ -139,9 +140,12 @@ def sweep(case_file, sets, axes, name, jobs, scheduler, force, rerun_failed, fai
     earlier = c["failed"] - len(failures)
     if earlier > 0:
         click.echo(f"  {earlier} run(s) failed in an earlier session (retry them with --rerun-failed)")
-    if not complete:
+    if reason == FAIL_FAST:
         click.echo("stopped at the first failure (--fail-fast)", err=True)
-    if c["failed"] or not complete:
+    elif reason == BROKEN:
+        click.echo("stopped: a worker process died; the runs in flight are marked failed and the rest "
+                   "left pending (run again, with --rerun-failed to retry those)", err=True)
+    if c["failed"] or reason != FINISHED:
         sys.exit(EXIT_FAILED)
 
 

@@ -135,7 +135,11 @@ def execute_run(task: RunTask) -> RunOutcome:
 def _lost(task: RunTask, exc: BaseException) -> RunOutcome:
     """A task whose worker did not return (it died, or the executor failed)."""
     message = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
-    message = f"worker did not return: {message}"
+    if isinstance(exc, cf.BrokenExecutor):
+        message = ("worker process died while this run was in flight (this run, or another one "
+                   f"running at the same time, killed it: out of memory?): {message}")
+    else:
+        message = f"worker did not return: {message}"
     tb = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
     try:
         folder = Path(task.folder)
@@ -146,25 +150,38 @@ def _lost(task: RunTask, exc: BaseException) -> RunOutcome:
     return RunOutcome(task.id, FAILED, None, error=message)
 
 
+FINISHED, FAIL_FAST, BROKEN = "finished", "fail-fast", "broken"
+
+
 def run_tasks(executor: cf.Executor, tasks: Iterable[RunTask], on_outcome: Callable[[RunOutcome], None],
               *, window: int, fail_fast: bool = False, on_tick: Callable[[], None] | None = None,
-              tick: float = 0.5) -> bool:
+              tick: float = 0.5) -> str:
     """Execute ``tasks`` on ``executor``, at most ``window`` in flight, calling ``on_outcome`` for each.
 
     With ``fail_fast`` nothing more is submitted after the first failure and
-    queued tasks are cancelled (those running finish and are reported).
-    Returns False when stopped early by a failure.
+    queued tasks are cancelled (those running finish and are reported).  When
+    the executor breaks (a pool worker died: killed, out of memory, crashed) the
+    tasks in flight are reported failed and the rest are not submitted.
+
+    Returns
+    -------
+    str
+        ``FINISHED`` (every task ran), ``FAIL_FAST`` or ``BROKEN``.
     """
     queue = iter(tasks)
     inflight: dict[cf.Future, RunTask] = {}
-    stopped = False
+    reason = FINISHED
 
     def fill():
-        while not stopped and len(inflight) < window:
+        nonlocal reason
+        while reason == FINISHED and len(inflight) < window:
             task = next(queue, None)
             if task is None:
                 return
-            inflight[executor.submit(execute_run, task)] = task
+            try:
+                inflight[executor.submit(execute_run, task)] = task
+            except cf.BrokenExecutor:
+                reason = BROKEN
 
     fill()
     while inflight:
@@ -174,16 +191,18 @@ def run_tasks(executor: cf.Executor, tasks: Iterable[RunTask], on_outcome: Calla
             if fut.cancelled():
                 continue
             exc = fut.exception()
+            if isinstance(exc, cf.BrokenExecutor) and reason == FINISHED:
+                reason = BROKEN
             outcome = _lost(task, exc) if exc is not None else fut.result()
             on_outcome(outcome)
-            if outcome.status == FAILED and fail_fast and not stopped:
-                stopped = True
+            if outcome.status == FAILED and fail_fast and reason == FINISHED:
+                reason = FAIL_FAST
                 for other in inflight:
                     other.cancel()
         if on_tick is not None:
             on_tick()
         fill()
-    return not stopped
+    return reason
 
 
 def default_jobs() -> int:

@@ -3,6 +3,7 @@
 import concurrent.futures as cf
 import io
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -11,7 +12,7 @@ from click.testing import CliRunner
 from gimb.cases import CASES, CaseType
 from gimb.cli import main
 from gimb.config import parse_case, parse_yaml, set_path
-from gimb.executor import RunTask, run_tasks
+from gimb.executor import BROKEN, FINISHED, RunTask, process_executor, run_tasks
 from gimb.h5io import is_complete, read_attrs
 from gimb.progress import Progress, format_bar, format_eta
 from gimb.study import MANIFEST, StudySession, load_study, read_manifest, run_id
@@ -177,12 +178,36 @@ def test_any_exception_is_one_failed_run(tmp_path, bar_raw, monkeypatch):
     outcomes = []
     with StudySession(p, tmp_path) as s, cf.ThreadPoolExecutor(2) as ex:
         tasks = [RunTask(r.id, s.case_of(r.id), str(r.folder), r.params) for r in s.select()]
-        assert run_tasks(ex, tasks, outcomes.append, window=4)
+        assert run_tasks(ex, tasks, outcomes.append, window=4) == FINISHED
         for o in outcomes:
             s.record(o.id, o.status, o.wall_time, o.summary, o.error)
     study = load_study(tmp_path / "exc")
     assert [r.status for r in study.runs] == ["done", "failed", "done"]
     assert study.runs[1].error == "ValueError: a bug in a solver"
+
+
+class DiesWhenUnpickled:
+    """A case that kills the worker process that receives it (as an out-of-memory kill would)."""
+
+    def __reduce__(self):
+        return os._exit, (1,)
+
+
+def test_a_dead_worker_fails_its_runs_and_leaves_the_rest_pending(tmp_path, bar_raw):
+    raw = set_path(set_path(bar_raw, "bar.n_elements", 5), "integrator.end_time", 1e-4)
+    p = plan(raw, {"axes": {"impactor.mass": [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}}, "dies")
+    outcomes = []
+    with StudySession(p, tmp_path) as s:
+        tasks = [RunTask(r.id, s.case_of(r.id), str(r.folder), r.params) for r in s.select()]
+        tasks[1] = RunTask(tasks[1].id, DiesWhenUnpickled(), tasks[1].folder, tasks[1].params)
+        with process_executor(1) as ex:
+            assert run_tasks(ex, tasks, outcomes.append, window=2) == BROKEN
+        for o in outcomes:
+            s.record(o.id, o.status, o.wall_time, o.summary, o.error)
+    study = load_study(tmp_path / "dies")
+    assert study.runs[1].status == "failed" and "worker process died" in study.runs[1].error
+    assert "worker process died" in study.runs[1].error_path.read_text()
+    assert study.counts()["pending"] >= 3
 
 
 # --- the manifest and the reading API -----------------------------------------------------
