@@ -63,13 +63,25 @@ def _single(spec: RunSpec, runs_dir: Path, root: Path) -> Step:
     out = run_result_path(spec.name, runs_dir)
     if not (root / spec.config).is_file():
         return Step(f"run {spec.name}", [], "missing", message=f"{spec.config} does not exist yet")
-    if is_complete(out):
+    if is_complete(out) and _same_case(out, root / spec.config, spec.sets):
         return Step(f"run {spec.name}", [], "skipped", message="done")
     cmd = _gimb() + ["run", str(root / spec.config)]
     for s in spec.sets:
         cmd += ["--set", s]
     cmd += ["--out", str(out), "--json"]
     return _run(f"run {spec.name}", cmd)
+
+
+def _same_case(result: Path, config: Path, sets) -> bool:
+    """Whether ``result`` was written from the case ``config`` + ``sets`` resolves to now."""
+    from gimb.config import load_case, to_yaml
+    from gimb.h5io import read_attrs
+    from gimb.schema import ConfigError
+
+    try:
+        return read_attrs(result).get("case") == to_yaml(load_case(config, list(sets)))
+    except (ConfigError, OSError):
+        return False
 
 
 def run_singles(jobs: int, runs_dir: Path, root: Path = Path(".")) -> list[Step]:

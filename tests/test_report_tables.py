@@ -86,6 +86,10 @@ def test_paper_values_are_complete_data():
     s3 = {r.key: r.cells["value"].flag for r in PAPER["section3"].rows}
     assert s3["first_duration"] is None and s3["gap"] is not None and s3["second_final_velocity"] is not None
     assert PAPER["6"].rows[0].cells["sum_vertical"].compare == "magnitude"
+    # the rigid-solid torque about the centre of gravity is M / 2 with M = m L (v+ - v-) (eq. 13)
+    m, L, v_minus, v_plus = 1.138, 0.3, -0.0574, 1.9426
+    assert round(m * L * (v_plus - v_minus) / 2, 3) == 0.341
+    assert round(round(m * L * (v_plus - v_minus), 3) / 2 + 1e-12, 3) == 0.342
 
 
 def test_manifest_tolerates_a_torn_last_line(table2_study):

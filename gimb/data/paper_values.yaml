@@ -36,6 +36,11 @@ flags:
       the sum of torque impulses reduced to the beam's centre of gravity cannot be
       reproduced by any definition tried; the paper does not state its post-processing
     evidence: REPRODUCTION.md (Table 6); issue 4
+  rigid_torque_cg: &rigid_torque_cg
+    reason: >-
+      M/2 = 0.6828/2 = 0.3414 rounds to 0.341; the printed 0.342 is what halving the rounded
+      M = 0.683 of eq. (13) gives
+    evidence: eq. (13) of the paper; tests/test_report_tables.py::test_paper_values_are_complete_data
   sum_vertical_5_modes: &sum_vertical_5_modes
     reason: >-
       printed as a magnitude: with an odd number of bending modes the sum of vertical
@@ -352,7 +357,7 @@ tables:
           period: {value: 0.0, printed: "0"}
           n_balances: {value: 1, printed: "1"}
           mean_jump: {value: 2.0, printed: "2"}
-          sum_torque_cg: {value: 0.342, printed: "0.342"}
+          sum_torque_cg: {value: 0.342, printed: "0.342", flag: *rigid_torque_cg}
           sum_vertical: {value: 2.276, printed: "2.276"}
     choices:
       - "The balance sequence is chaotic (a 1e-15 m change of the first-contact gap changes it after about 20 balances): each number of modes is an ensemble over rigid_body.initial_gap, reported as mean, standard deviation and range."

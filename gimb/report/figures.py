@@ -298,9 +298,9 @@ def _build_global(spec, runs):
 
 def _build_elastic_tip(spec, runs):
     rec = _beam(spec, runs)
-    s = _series(rec, "time", "tip_elastic_displacement")
-    return plot_beam_series(s["time"], s["tip_elastic_displacement"] * MM, "elastic tip displacement (mm)",
-                            "tip, relative to the body frame", spec.number, spec.caption)
+    s = _series(rec, "time", "tip_elastic_transverse")
+    return plot_beam_series(s["time"], s["tip_elastic_transverse"] * MM, "elastic tip displacement, transverse (mm)",
+                            "beam tip in the body frame", spec.number, spec.caption)
 
 
 def _build_reaction(spec, runs):

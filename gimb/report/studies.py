@@ -49,11 +49,13 @@ RUNS: dict[str, RunSpec] = {
     "bar_20_nodes": RunSpec("bar_20_nodes", "configs/figures/bar_20_nodes.yaml", (), "20 nodes, e = 1"),
     "bar_20_modes": RunSpec("bar_20_modes", "configs/figures/bar_20_modes.yaml", (),
                             "20 modes of 100 elements, e = 1"),
-    "rigid_beam": RunSpec("rigid_beam", "configs/rotating_beam.yaml", ("coordinates.kind=rigid",),
+    "rigid_beam": RunSpec("rigid_beam", "configs/rotating_beam.yaml", ("coordinates={kind: rigid}",),
                           "rotating beam, rigid solids"),
-    "beam_10_modes": RunSpec("beam_10_modes", "configs/rotating_beam.yaml", ("coordinates.n_modes=10",),
+    "beam_10_modes": RunSpec("beam_10_modes", "configs/rotating_beam.yaml",
+                             ("coordinates={kind: modal, n_modes: 10}", "output.every=1"),
                              "rotating beam, 10 modes"),
-    "beam_15_modes": RunSpec("beam_15_modes", "configs/rotating_beam.yaml", ("coordinates.n_modes=15",),
+    "beam_15_modes": RunSpec("beam_15_modes", "configs/rotating_beam.yaml",
+                             ("coordinates={kind: modal, n_modes: 15}", "output.every=1"),
                              "rotating beam, 15 modes"),
 }
 
