@@ -169,7 +169,8 @@ class StVenantSolution:
     velocity in ``v0``, displacement in ``v0 T``).  Every evaluator takes times
     ``t`` (s, any shape) and ``left``: True for the left-hand limit at a jump.
     After the bodies have separated for good the bar vibrates with period ``2 T``
-    and the solution is available at any later time; otherwise up to ``end_time``.
+    and the solution is available at any later time; otherwise up to ``end_time``,
+    where values are left-hand limits.
     """
 
     E: float
@@ -219,7 +220,7 @@ class StVenantSolution:
         if self.final_separation is None:
             if np.any(th > self.built_to * (1 + 1e-12) + 1e-12):
                 raise ValueError(f"time beyond the end time {self.end_time:g} s of the solution")
-            return th, left
+            return th, left | (th >= self.built_to)     # nothing is known after the end time
         ts = self.final_separation / self.T
         late = th > self.built_to
         # 2T-periodic after the final separation; folded into (ts, ts+2] from the left, [ts, ts+2) from the right.
@@ -293,8 +294,8 @@ class StVenantSolution:
         Before the impact (t < 0, and the left-hand limit at t = 0) the impactor
         flies freely at ``v0`` toward the bar at rest.
         """
-        th = np.asarray(t, dtype=float) / self.T
-        left = np.broadcast_to(np.asarray(left, dtype=bool), th.shape)
+        th, left = self._hat_time(t, left)
+        th = np.asarray(t, dtype=float) / self.T       # the impactor's flight is not periodic
         k = np.where(left, np.searchsorted(self.phase_starts, th, "left"),
                      np.searchsorted(self.phase_starts, th, "right")) - 1
         before = k < 0
