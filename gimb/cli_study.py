@@ -76,7 +76,7 @@ def sweep(case_file, sets, axes, name, jobs, scheduler, force, rerun_failed, fai
     from gimb.executor import (BROKEN, FAIL_FAST, FINISHED, RunTask, dask_executor, default_jobs,
                                process_executor, run_tasks)
     from gimb.progress import Progress, format_params
-    from gimb.study import FAILED, StudyBusy, StudySession
+    from gimb.study import FAILED, StudyBusy, StudyError, StudySession
     from gimb.sweep import load_sweep
 
     try:
@@ -123,6 +123,9 @@ def sweep(case_file, sets, axes, name, jobs, scheduler, force, rerun_failed, fai
     except StudyBusy as exc:
         click.echo(f"gimb: error: {exc}", err=True)
         sys.exit(EXIT_BUSY)
+    except StudyError as exc:
+        click.echo(f"gimb: error: {exc}", err=True)
+        sys.exit(EXIT_CONFIG)
     except ConfigError as exc:
         fail_config(exc)
     except KeyboardInterrupt:

@@ -17,7 +17,9 @@ A run is *done* when its ``result.h5`` is complete and carries the run's key
 always be rebuilt from the run folders.  While a sweep runs, a line is appended
 to the manifest as each run ends (the last line for an id wins, a torn last line
 from a killed process is skipped); the manifest is rewritten with one line per
-run, atomically, when the sweep starts and ends.
+run, atomically, when the sweep starts and ends.  The manifest lists the runs
+of the sweep as last run; folders of runs that an edited sweep no longer has
+are left alone.
 """
 
 from __future__ import annotations
@@ -289,6 +291,10 @@ def study_lock(study_dir: Path) -> Iterator[None]:
         os.close(fd)
         raise StudyBusy(f"study {study_dir} is in use by another `gimb sweep` ({holder}); "
                         "wait for it to finish or stop it, then run again") from None
+    except OSError as exc:
+        os.close(fd)
+        raise StudyError(f"cannot lock study {study_dir} ({exc.strerror}): the file system does not "
+                         "support flock; use a --runs-dir where it does") from None
     try:
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"pid {os.getpid()} on {socket.gethostname()} since {now()}\n".encode(), 0)
