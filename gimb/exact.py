@@ -161,6 +161,54 @@ def _first_fall(F, pts: list[float], h: float) -> float | None:
     return float(brentq(F, a, b, xtol=1e-16 * max(h, 1e-300), rtol=4 * np.finfo(float).eps))
 
 
+def _contact_segment(Q: np.ndarray, v: float, b: float, h: float):
+    """One segment in contact: the delay equation in closed form.
+
+    ``Q``: phi(t - T) = exp(-b tau) Q(tau) over the segment, ``v``: impactor velocity at
+    its start, ``h``: its length.  Returns the separation time ``tau`` (None: none), the
+    length covered, phi's new piece, the impactor velocity and displacement change at
+    the end, and the peak stress (value, time) over the part covered.
+    """
+    V = P.polysub([v], 2.0 * b * P.polyint(Q))     # v = exp(-b tau) V(tau)
+    S = P.polyadd(V, 2.0 * Q)                     # s / sigma0 = exp(-b tau) S(tau)
+    pts = _real_roots(P.polyder(S), h) + list(np.linspace(0.0, h, 9))
+    tau = _first_fall(lambda x: P.polyval(x, S), pts, h)
+    stop = h if tau is None else tau
+    peak = (-math.inf, 0.0)
+    for x in [0.0, stop] + [x for x in _real_roots(P.polysub(P.polyder(S), b * S), h) if x < stop]:
+        peak = max(peak, (math.exp(-b * x) * P.polyval(x, S), x))
+    du = _exp_poly_integral(V, b, stop) if stop > 0.0 else 0.0
+    return tau, stop, P.polyadd(V, Q), math.exp(-b * stop) * P.polyval(stop, V), du, peak
+
+
+def _free_segment(Q: np.ndarray, v: float, gap: float, b: float, h: float, just_separated: bool):
+    """One segment apart: the end moves freely, the impactor at ``v``; find the re-contact.
+
+    The gap ``g`` is in closed form; between the roots of the polynomial part of
+    ``g''`` the slope ``g'`` is monotone, its zeros are found there, and ``g`` is
+    then monotone between the points collected.  Returns the re-contact time
+    ``tau`` (None: none), the length covered, phi's new piece and the gap at the end.
+    """
+    def g(x):
+        return gap - 2.0 * _exp_poly_integral(Q, b, x) - v * x
+
+    def dg(x):
+        return -2.0 * math.exp(-b * x) * P.polyval(x, Q) - v
+
+    crit = sorted(set(_real_roots(P.polysub(P.polyder(Q), b * Q), h) + list(np.linspace(0.0, h, 9))))
+    pts = list(crit)
+    for a, z in zip(crit[:-1], crit[1:]):
+        if dg(a) * dg(z) < 0.0:
+            pts.append(brentq(dg, a, z, xtol=1e-16 * h, rtol=4 * np.finfo(float).eps))
+    if just_separated:     # the gap opens from an exact zero; ignore round-off right at it
+        pts = [x for x in pts if x == 0.0 or x > 1e-9 * h]
+    tau = _first_fall(g, pts, h)
+    if tau == 0.0 and just_separated:
+        tau = None
+    stop = h if tau is None else tau
+    return tau, stop, -Q, (0.0 if tau is not None else g(stop))
+
+
 @dataclass(frozen=True)
 class StVenantSolution:
     """Exact solution of the collision, piecewise in closed form (see the module docstring).
@@ -433,41 +481,12 @@ def st_venant(E: float, rho: float, A: float, L: float, m: float, v0: float, end
             t_next = min(t_next, sep + 2.0)
         h = t_next - t
         if contact:
-            V = P.polysub([v], 2.0 * b * P.polyint(Q))
-            S = P.polyadd(V, 2.0 * Q)                    # s / sigma0 = exp(-b tau) S(tau)
-            pts = _real_roots(P.polyder(S), h) + list(np.linspace(0.0, h, 9))
-            tau = _first_fall(lambda x: P.polyval(x, S), pts, h)
-            stop = h if tau is None else tau
-            cand = [0.0, stop] + [x for x in _real_roots(P.polysub(P.polyder(S), b * S), h) if x < stop]
-            for x in cand:
-                sx = math.exp(-b * x) * P.polyval(x, S)
-                if sx > smax:
-                    smax, smax_t = sx, t + x
-            piece = P.polyadd(V, Q)
-            if stop > 0.0:
-                u += _exp_poly_integral(V, b, stop)
-            v = math.exp(-b * stop) * P.polyval(stop, V)
+            tau, stop, piece, v_new, du, peak = _contact_segment(Q, v, b, h)
+            if peak[0] > smax:
+                smax, smax_t = peak[0], t + peak[1]
+            u, v = u + du, v_new
         else:
-            piece = -Q
-
-            def g(x):
-                return gap - 2.0 * _exp_poly_integral(Q, b, x) - v * x
-
-            def dg(x):
-                return -2.0 * math.exp(-b * x) * P.polyval(x, Q) - v
-
-            crit = sorted(set(_real_roots(P.polysub(P.polyder(Q), b * Q), h) + list(np.linspace(0.0, h, 9))))
-            pts = list(crit)
-            for a, z in zip(crit[:-1], crit[1:]):   # dg is monotone on each [a, z]
-                if dg(a) * dg(z) < 0.0:
-                    pts.append(brentq(dg, a, z, xtol=1e-16 * h, rtol=4 * np.finfo(float).eps))
-            if just_separated:                      # the gap opens from an exact zero
-                pts = [x for x in pts if x == 0.0 or x > 1e-9 * h]
-            tau = _first_fall(g, pts, h)
-            if tau == 0.0 and just_separated:
-                tau = None
-            stop = h if tau is None else tau
-            gap = 0.0 if tau is not None else g(stop)
+            tau, stop, piece, gap = _free_segment(Q, v, gap, b, h, just_separated)
             u += v * stop
         if stop > 0.0:
             c = _trim(np.asarray(piece, dtype=float), stop)
