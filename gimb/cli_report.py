@@ -56,6 +56,10 @@ def report(tables, figures, fmt, out, runs_dir, study, group_by, reproduction):
             sys.exit(2)
         tables = (key,)
     only_figures = bool(figures) and not tables
+    if reproduction is not None and not tables and not figures:
+        path = update_reproduction(reproduction, reproduction_block(build_tables(None, runs_dir)))
+        click.echo(f"updated the generated block of {path}")
+        return
     try:
         built = [] if only_figures else build_tables(tables or None, runs_dir, study, group_by)
     except KeyError as exc:

@@ -35,7 +35,7 @@ flags:
     reason: >-
       the sum of torque impulses reduced to the beam's centre of gravity cannot be
       reproduced by any definition tried; the paper does not state its post-processing
-    evidence: REPRODUCTION.md (Table 6); issue 4
+    evidence: "issue 4; gimb run configs/rotating_beam.yaml --json (sum_torque_impulse_cg)"
   rigid_torque_cg: &rigid_torque_cg
     reason: >-
       M/2 = 0.6828/2 = 0.3414 rounds to 0.341; the printed 0.342 is what halving the rounded
@@ -45,7 +45,7 @@ flags:
     reason: >-
       printed as a magnitude: with an odd number of bending modes the sum of vertical
       impulses is negative; compared by absolute value
-    evidence: REPRODUCTION.md (Table 6); issue 4
+    evidence: "issue 4; gimb run configs/rotating_beam.yaml --set coordinates.n_modes=5 --json (sum_vertical_impulse)"
 
 tables:
   section3:

@@ -109,6 +109,9 @@ def reproduction_section(b: BuiltTable) -> str:
         out.append("Unstated choices, and what gimb uses:")
         out += [f"- {c}" for c in t.choices]
         out.append("")
+    from gimb.report.render import flag_labels
+
+    labels = flag_labels(b)
     counts = {ROUNDS: 0, LAST_DIGIT: 0, DIFFERS: 0}
     compared = [(row, c) for row, c in b.cells() if c.paper is not None and c.reproduced is not None]
     printed = [(row, c) for row, c in b.cells() if c.paper is not None]
@@ -126,7 +129,7 @@ def reproduction_section(b: BuiltTable) -> str:
             out.append("")
             out.append("Cells that do not round to the printed value:")
             for row, c in off:
-                why = f" — flagged: {c.flag.reason} (evidence: {c.flag.evidence})" if c.flag else ""
+                why = f" (⚑{labels[id(c)]})" if id(c) in labels else ""
                 sig = f", {c.sigmas:+.1f} σ" if c.sigmas is not None else ""
                 out.append(f"- {_cell_where(row, c)}: gimb {reproduced_text(c)} vs printed {c.paper.printed}"
                            f"{sig}{why}")
@@ -140,9 +143,17 @@ def reproduction_section(b: BuiltTable) -> str:
     flagged = [(row, c) for row, c in b.cells() if c.flag is not None and c.reproduced is None]
     if flagged:
         out.append("")
-        out.append("Flagged printed values (not yet compared with a run):")
-        for row, c in flagged:
-            out.append(f"- {_cell_where(row, c)} = {c.paper.printed}: {c.flag.reason} (evidence: {c.flag.evidence})")
+        out.append("Flagged printed values not yet compared with a run: "
+                   + "; ".join(f"{_cell_where(row, c)} = {c.paper.printed} (⚑{labels[id(c)]})" for row, c in flagged)
+                   + ".")
+    reasons = {}
+    for _, c in b.cells():
+        if id(c) in labels:
+            reasons.setdefault(labels[id(c)], c.flag)
+    if reasons:
+        out.append("")
+        out.append("Flags:")
+        out += [f"- ⚑{k} {f.reason} (evidence: {f.evidence})" for k, f in reasons.items()]
     for m in b.missing:
         note = f" ({m.note})" if m.note else ""
         out.append("")
