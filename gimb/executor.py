@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterable, Iterator
 
+from gimb import __version__
 from gimb.schema import ConfigError
 from gimb.study import CONFIG, DONE, ERROR, FAILED, LOG, RESULT, atomic_write_text, now
 
@@ -40,6 +41,7 @@ class RunTask:
     folder: str
     params: dict
     command_line: str = ""
+    version: str = __version__  # the sweep's gimb; a worker with another one refuses the task
 
 
 @dataclass(frozen=True)
@@ -99,6 +101,10 @@ def execute_run(task: RunTask) -> RunOutcome:
     from gimb.config import to_yaml
     from gimb.runner import run_case
 
+    if task.version != __version__:
+        # The run id names a result of the sweep's gimb; another version must not write it.
+        return RunOutcome(task.id, FAILED, None, error=f"worker has gimb {__version__}, the sweep "
+                                                       f"gimb {task.version}: install the same version")
     folder = Path(task.folder)
     folder.mkdir(parents=True, exist_ok=True)
     _remove_stale_partials(folder)

@@ -296,3 +296,12 @@ def test_progress_reports_failures_as_they_happen(tty):
     assert "[2/2] failed bbbb a.x=2 (0.20 s): SimulationError: boom" in text
     assert ("\r" in text) is tty
     assert ("[1/2] done   aaaa a.x=1" in text) is not tty
+
+
+def test_a_worker_with_another_gimb_version_refuses_the_run(tmp_path, bar_raw):
+    from gimb.executor import execute_run
+
+    case = parse_case(bar_raw)
+    out = execute_run(RunTask("0123456789abcdef", case, str(tmp_path / "r"), {}, version="0.0.0-other"))
+    assert out.status == "failed" and "gimb 0.0.0-other" in out.error
+    assert not (tmp_path / "r").exists()
