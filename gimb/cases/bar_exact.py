@@ -44,6 +44,20 @@ def output_times(end_time: float, points: int, breaks: np.ndarray) -> tuple[np.n
 
 
 def solve_exact(case) -> RunOutput:
+    """Exact St Venant solution of a ``case: bar`` with ``solver: exact``.
+
+    Parameters
+    ----------
+    case : gimb.cases.bar.BarCase
+        Uses ``bar`` (E, rho, L, A), ``impactor`` (m, v0), ``integrator.end_time`` and
+        ``output.points``; the mesh, coordinates, restitution and time step are not used.
+
+    Returns
+    -------
+    RunOutput
+        Histories over ``time`` (s), the ``period`` table and the summary; a period still
+        open at the end time has ``ended: false``.
+    """
     b, imp = case.bar, case.impactor
     end = case.integrator.end_time
     sol = st_venant(b.young_modulus, b.density, b.area, b.length, imp.mass, imp.velocity, end)
@@ -86,7 +100,8 @@ def solve_exact(case) -> RunOutput:
     E0 = float(total[0])
     v_end = float(v_m[-1])
     s = {"solver": "exact", "n_balances": 0, "final_velocity": v_end, "T": sol.T, "mass_ratio": sol.alpha,
-         "periods": [period_record(p.start, p.end, p.final_velocity, max_contact_stress=p.max_contact_stress)
+         "periods": [period_record(p.start, p.end, p.final_velocity, max_contact_stress=p.max_contact_stress,
+                                   ended=p.ended)
                      for p in periods],
          "impact_duration": float(periods[-1].end - periods[0].start),
          "separated_for_good": sol.final_separation is not None}
