@@ -411,6 +411,23 @@ def test_exact_solver_writes_the_bar_layout(tmp_path):
     assert summary["impact_duration"] == pytest.approx(summary["periods"][1]["end"])
     assert summary["final_velocity"] == pytest.approx(-0.69888, abs=1e-5)
     assert abs(summary["energy_loss_percent"]) < 1e-11 and summary["max_energy_drift"] < 1e-13
+    assert all(p["ended"] for p in summary["periods"]) and summary["separated_for_good"]
+
+
+def test_exact_solver_stopped_at_T_reports_an_open_period():
+    """End time T: still in contact, the values at the end are the left-hand limits
+    (stress sigma0 e^-2, velocity v0 e^-2), and the period is open."""
+    from gimb.cases import bar
+
+    raw = {"case": "bar", "solver": "exact",
+           "bar": {"young_modulus": E, "density": RHO, "length": L, "area": A, "n_elements": 30},
+           "impactor": {"mass": M_BAR, "velocity": 1.0}, "coordinates": {"kind": "nodal"},
+           "impact": {"restitution": 1.0}, "integrator": {"time_step": 1e-7, "end_time": T_PAPER}}
+    out = bar.solve(bar.parse(raw))
+    assert out.series["contact_stress"].data[-1] / SIGMA0 == pytest.approx(math.exp(-2), rel=1e-12)
+    assert out.summary["final_velocity"] == pytest.approx(math.exp(-2), rel=1e-12)
+    assert [p["ended"] for p in out.summary["periods"]] == [False]
+    assert not out.summary["separated_for_good"]
 
 
 # --- section 4: FE/GIMB converges to the exact solution ------------------------------------
