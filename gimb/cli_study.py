@@ -118,7 +118,7 @@ def sweep(case_file, sets, axes, name, jobs, scheduler, force, rerun_failed, fai
                 window = len(tasks) if scheduler else 2 * n_jobs
                 progress.draw()
                 reason = run_tasks(ex, tasks, on_outcome, window=window, fail_fast=fail_fast,
-                                     on_tick=progress.draw)
+                                   on_tick=progress.draw)
             progress.close()
     except StudyBusy as exc:
         click.echo(f"gimb: error: {exc}", err=True)
