@@ -172,6 +172,12 @@ def test_table6_is_a_distribution(tmp_path):
     assert p.reproduced < 0 and p.deviation == pytest.approx(0.29 - 0.278) and p.agreement == IN_RANGE
     # a constant column: no spread, no sigmas
     assert cell(built, "15", "final_velocity").distribution.std == 0 and cell(built, "15", "final_velocity").sigmas is None
+    # an ensemble that does not vary beyond round-off compares like a single value
+    const = [dict(e, summary=dict(e["summary"], final_velocity=1.874 + 1e-13 * k)) for k, e in
+             enumerate(table6_entries()[:5])]
+    write_study(tmp_path / "const" / "table6", const)
+    c = cell(gather(PAPER["6"], tmp_path / "const"), "5", "final_velocity")
+    assert c.sigmas is None and c.agreement == ROUNDS
     md = to_markdown(built)
     assert "1.8000 ± 0.0316 [1.7600, 1.8400] n=5 / 1.874 ✗ (Δ -0.0740, -3.95 %, +2.3 σ)" in md and "σ" in md
 

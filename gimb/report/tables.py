@@ -79,9 +79,15 @@ class Cell:
         return d / abs(self.paper.value)
 
     @property
+    def spread(self) -> bool:
+        """Whether the ensemble varies beyond round-off (a 5-mode Table 6 ensemble need not)."""
+        d = self.distribution
+        return d is not None and d.n > 1 and d.std > 1e-8 * max(abs(d.mean), 1e-300)
+
+    @property
     def sigmas(self) -> float | None:
-        """Paper minus ensemble mean, in ensemble standard deviations."""
-        if self.distribution is None or self.paper is None or self.distribution.std == 0:
+        """Paper minus ensemble mean, in ensemble standard deviations (``None`` without spread)."""
+        if not self.spread or self.paper is None:
             return None
         return -self.deviation / self.distribution.std
 
@@ -91,7 +97,7 @@ class Cell:
             return None
         unit = self.paper.resolution(self.column.scale)
         slack = 1e-9 * max(unit, abs(self.paper.value))
-        if self.distribution is not None and self.distribution.n > 1:
+        if self.spread:
             lo, hi = sorted((self.distribution.min, self.distribution.max))
             if self.paper.compare == "magnitude":
                 lo, hi = sorted((abs(lo), abs(hi))) if lo * hi > 0 else (0.0, max(abs(lo), abs(hi)))
