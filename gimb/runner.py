@@ -18,7 +18,11 @@ from gimb.h5io import write_result
 
 
 def default_output(case) -> Path:
+    """``runs/<name>.h5`` (``<name>_<solver>.h5`` for a solver other than the default)."""
     stem = case.name or case.case
+    solver = getattr(case, "solver", "gimb")
+    if solver != "gimb":
+        stem = f"{stem}_{solver}"
     return Path("runs") / f"{stem}.h5"
 
 

@@ -18,6 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from gimb import schema as S
+from gimb.bar import assemble_bar
+from gimb.cases.bar_exact import solve_exact
+from gimb.cases.bar_gimb import solve_gimb
+from gimb.reduction import lowest_modes
 from gimb.schema import ConfigError
 
 SOLVERS = ("gimb", "exact")
@@ -192,19 +196,12 @@ def parse(raw: dict) -> BarCase:
 def solve(case: BarCase):
     """Run the case with its solver; returns a :class:`~gimb.results.RunOutput`."""
     if case.solver == "exact":
-        from gimb.cases.bar_exact import solve_exact
-
         return solve_exact(case)
-    from gimb.cases.bar_gimb import solve_gimb
-
     return solve_gimb(case)
 
 
 def modes(case: BarCase, n: int | None = None) -> list[dict]:
     """Natural frequencies of the case's FE bar (all axial)."""
-    from gimb.bar import assemble_bar
-    from gimb.reduction import lowest_modes
-
     b = case.bar
     M, K = assemble_bar(b.young_modulus, b.density, b.length, b.area, b.n_elements, b.mass_matrix)
     count = min(n or b.n_elements, b.n_elements)
