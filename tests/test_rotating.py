@@ -240,3 +240,29 @@ def test_table6_trends_and_small_ensemble():
     # beside the paper's 1.874, 1.786, 1.736 m/s
     for n, paper in ((5, 1.874), (10, 1.786), (15, 1.736)):
         assert abs(mean[n]["final_velocity"] - paper) < 0.05
+
+
+@pytest.mark.parametrize("stiffening,coefficient", [(False, -1.0), (True, 1.1933 - 1.0)],
+                         ids=["softening_only", "geometric_stiffening"])
+def test_rotating_first_bending_frequency_southwell(stiffening, coefficient):
+    """In-plane bending of a cantilever spinning at Omega about its root: omega^2 = omega_0^2 + (K1 - 1)
+    Omega^2 with the Southwell coefficient K1 = 1.1933 of the uniform beam (zero hub radius); without
+    geometric stiffening only the centrifugal softening -Omega^2 remains.  The effect is tiny here
+    (Omega^2 / omega_0^2 = 5e-5), as the issue says."""
+    m = build_model(2.1e11, 7.9e3, L, 0.06, 0.008, 15, "consistent", "modal", 15, M_BODY, OMEGA,
+                    geometric_stiffening=stiffening)
+    w = np.sort(np.abs(prescribed_motion(m).mu.imag))[::2]
+    shift = (w[0] ** 2 - m.modal_omega[0] ** 2) / OMEGA ** 2
+    assert shift == pytest.approx(coefficient, abs=3e-3)
+    assert OMEGA ** 2 / m.modal_omega[0] ** 2 == pytest.approx(4.6e-5, rel=0.05)
+
+
+def test_lumped_mass_and_nodal_coordinates_run():
+    """The lumped-mass option and nodal coordinates run the same case; with all 45 nodal coordinates the
+    first balance is softer than with 5 modes (more flexible coordinates, smaller tip mass)."""
+    lumped = solve_rotating(case(beam__mass_matrix="lumped", integrator__end_time=0.002)).summary
+    nodal = solve_rotating(case(coordinates={"kind": "nodal"}, integrator__end_time=0.002)).summary
+    modal5 = solve_rotating(case(coordinates__n_modes=5, integrator__end_time=0.002)).summary
+    assert lumped["n_balances"] >= 1 and nodal["n_balances"] >= 1
+    assert nodal["first_balance"]["impactor_jump"] < modal5["first_balance"]["impactor_jump"]
+    assert nodal["max_energy_error"] < 1e-9
