@@ -15,8 +15,13 @@ Two ways of deciding when a balance (eq. 6) is due:
 ``locate``
     The sign change of ``g = d_n . d_n0`` inside a step is located by a root
     search on the integrator's own solution and the balance is solved at
-    ``g = 0`` with ``v_n . v_n0 > 0``: no penetration, and the sequence no
-    longer depends on the step size, only on the model.  When the mass is
+    ``g = 0`` with ``v_n . v_n0 > 0``: no penetration, and the balances no
+    longer depend on the step size (as long as the step resolves each
+    re-contact) but on the model -- up to rounding, which the chaotic
+    succession of balances amplifies after some twenty balances, so late
+    balances differ at the level of an ensemble's spread.  This is the
+    default: the every-step logic adds a step-size-dependent penetration
+    (``|v_n| dt``) to every balance, the paper's own Tables 4-5 effect.  When the mass is
     already on the far side at the first check after a balance (a contact
     re-made within one step, or within the ``calls_after_impact`` window) the
     step-end state is used, as in ``every_step``.
@@ -69,6 +74,16 @@ def after_balance(mem: ContactMemory, d_n_prev: np.ndarray, v_n_prev: np.ndarray
         mem = replace(mem, d_n0=np.asarray(d_n_prev, dtype=float).copy(),
                       v_n0=np.asarray(v_n_prev, dtype=float).copy(), balanced=True)
     return replace(mem, skip=calls_after_impact, just_balanced=True)
+
+
+def skip_one(mem: ContactMemory) -> ContactMemory:
+    """One step integrated without a contact check."""
+    return replace(mem, skip=mem.skip - 1)
+
+
+def checked(mem: ContactMemory) -> ContactMemory:
+    """A contact check has been made since the last balance."""
+    return replace(mem, skip=0, just_balanced=False)
 
 
 def side(mem: ContactMemory, d_n: np.ndarray) -> np.ndarray:

@@ -16,7 +16,7 @@ are applied here and nowhere else.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import partial
 
 import numpy as np
@@ -133,9 +133,10 @@ def simulate_general(m: RotatingBeamModel, p: SimOptions, q0: np.ndarray, v0: np
         dn_new, vn_new, gap = _kin(m, new)
         event = False
         if mem.skip > 0:
-            mem = il.ContactMemory(mem.d_n0, mem.v_n0, mem.balanced, mem.skip - 1, mem.just_balanced)
+            mem = il.skip_one(mem)
         elif p.detection == "every_step":
             event = bool(il.step_events(mem, dn, dn_new, vn_new, gap, p.tolerance)[0])
+            mem = il.checked(mem)
         else:
             g_new = float(il.side(mem, dn_new))
             kind = il.crossing(mem, float(il.side(mem, dn)), g_new)
@@ -150,9 +151,7 @@ def simulate_general(m: RotatingBeamModel, p: SimOptions, q0: np.ndarray, v0: np
             elif kind == "penetrated":
                 event = bool(il.approaching(mem, vn_new))
                 n_end += int(event)
-            mem = il.ContactMemory(mem.d_n0, mem.v_n0, mem.balanced, 0, False)
-        if p.detection == "every_step" and mem.skip == 0:
-            mem = il.ContactMemory(mem.d_n0, mem.v_n0, mem.balanced, 0, False)
+            mem = il.checked(mem)
         if event:
             _check_count(balances, p, new.t)
             b = balance(m, new.t, new.q, new.v, p.restitution)
@@ -239,7 +238,7 @@ def simulate_prescribed(m: RotatingBeamModel, p: SimOptions, q0: np.ndarray, v0:
         first = 0
         if skip > 0:
             first = min(skip, ks.size)
-            mem = il.ContactMemory(mem.d_n0, mem.v_n0, mem.balanced, skip - first, mem.just_balanced)
+            mem = replace(mem, skip=skip - first)
         if mem.skip == 0 and first < ks.size:
             idx = np.arange(first, ks.size)
             if p.detection == "every_step":
@@ -260,7 +259,7 @@ def simulate_prescribed(m: RotatingBeamModel, p: SimOptions, q0: np.ndarray, v0:
                         elif il.approaching(mem, kin.v_n[i0]):
                             hit, t_hit = i0, times[i0]
                             n_end += 1
-                    mem = il.ContactMemory(mem.d_n0, mem.v_n0, mem.balanced, 0, False)
+                    mem = il.checked(mem)
                     idx = idx[1:]
                 if hit is None and idx.size:
                     cross = (g[idx] > 0.0) & (g[idx + 1] <= 0.0)
