@@ -39,6 +39,7 @@ import yaml
 from gimb import __version__
 from gimb.config import parse_yaml, resolved
 from gimb.h5io import is_complete, read_attrs, read_summary
+from gimb.schema import ConfigError
 
 STUDY_FILE = "study.yaml"
 MANIFEST = "manifest.jsonl"
@@ -237,6 +238,8 @@ def read_meta(study_dir: Path) -> dict:
         meta = parse_yaml(path.read_text(), str(path))
     except FileNotFoundError:
         raise StudyError(f"{study_dir} is not a study folder (no {STUDY_FILE})") from None
+    except ConfigError as exc:
+        raise StudyError(f"{path} cannot be read: {exc}") from None
     if not isinstance(meta, dict):
         raise StudyError(f"{path} is not a study description")
     return meta
@@ -246,8 +249,12 @@ def expected_runs(study_dir: Path, meta: dict) -> list[Run]:
     """The study's runs re-expanded from ``study.yaml`` (when the manifest is gone)."""
     from gimb.sweep import plan
 
-    p = plan(meta.get("base") or {}, meta.get("sweep") or {}, meta.get("name", study_dir.name),
-             axes=meta.get("axes_from_command_line") or (), name=meta.get("name"))
+    try:
+        p = plan(meta.get("base") or {}, meta.get("sweep") or {}, meta.get("name", study_dir.name),
+                 axes=meta.get("axes_from_command_line") or (), name=meta.get("name"))
+    except ConfigError as exc:
+        raise StudyError(f"the manifest of {study_dir} is missing and its sweep cannot be "
+                         f"expanded again: {exc}") from None
     version = meta.get("gimb_version", __version__)
     return [Run(id=run_id(pt.case, version), point=pt.index, params=pt.params,
                 folder=study_dir / run_id(pt.case, version)) for pt in p.points]

@@ -305,3 +305,18 @@ def test_a_worker_with_another_gimb_version_refuses_the_run(tmp_path, bar_raw):
     out = execute_run(RunTask("0123456789abcdef", case, str(tmp_path / "r"), {}, version="0.0.0-other"))
     assert out.status == "failed" and "gimb 0.0.0-other" in out.error
     assert not (tmp_path / "r").exists()
+
+
+@pytest.mark.parametrize("damage", [pytest.param("bad-yaml", id="study-yaml-unreadable"),
+                                    pytest.param("bad-sweep", id="manifest-gone-sweep-broken")])
+def test_unreadable_study_is_a_study_error(small_study, damage):
+    from gimb.study import StudyError
+
+    meta = small_study / "study.yaml"
+    if damage == "bad-yaml":
+        meta.write_text("name: [unclosed\n")
+    else:
+        (small_study / MANIFEST).unlink()
+        meta.write_text(meta.read_text().replace("impact.restitution:", "impact.restitutio:"))
+    with pytest.raises(StudyError):
+        load_study(small_study)
