@@ -130,6 +130,14 @@ def test_whole_run_energy_balance_prescribed_path(ten_modes):
     assert out.summary["max_energy_error"] < 1e-11
 
 
+def test_drive_work_from_the_torque_history_closes_the_energy_balance(ten_modes):
+    """Kinetic + strain energy change = integral of omega * drive torque (the multiplier history, by the
+    trapezoidal rule on the 1 us grid) + omega * sum of torque impulses, to the quadrature's accuracy."""
+    _, out = ten_modes
+    E = out.series["kinetic_energy"].data + out.series["strain_energy"].data
+    assert out.summary["drive_work_quadrature"] == pytest.approx(E[-1] - E[0], abs=2e-6)
+
+
 def test_table6_columns_are_consistent(ten_modes):
     """Averaged velocity jump = (final - initial velocity) / balances; the period is last - first balance."""
     _, out = ten_modes

@@ -137,6 +137,10 @@ def solve_rotating(case) -> RunOutput:
          "max_balance_energy_error": (float(np.max(np.abs(lost))) if n_b and opts.restitution == 1.0 else None),
          "energy_lost_in_balances": float(lost.sum()) if n_b else 0.0,
          "drive_work": float(W[-1]),
+         # independent estimate: trapezoidal rule on the recorded torque history plus the impulses
+         "drive_work_quadrature": (float(model.omega * (np.trapezoid(h.drive_torque, h.t)
+                                                        + col["torque_impulse"].sum()))
+                                   if model.has_drive else 0.0),
          "max_energy_error": float(np.max(np.abs(err))),
          "max_constraint_violation": float(np.max(h.violation[:, 0])),
          "max_velocity_violation": float(np.max(h.violation[:, 1])),
