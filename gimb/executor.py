@@ -29,7 +29,8 @@ from typing import Callable, Iterable, Iterator
 
 from gimb import __version__
 from gimb.schema import ConfigError
-from gimb.study import CONFIG, DONE, ERROR, FAILED, LOG, RESULT, atomic_write_text, now
+from gimb.atomic import atomic_write_text, partials
+from gimb.study import CONFIG, DONE, ERROR, FAILED, LOG, RESULT, now
 
 
 @dataclass(frozen=True)
@@ -67,11 +68,7 @@ def _pid_alive(pid: int) -> bool:
 
 def _remove_stale_partials(folder: Path) -> None:
     """Delete temporary result files left by killed writers (never a live one's)."""
-    for tmp in folder.glob(f".{RESULT}.*.tmp"):
-        try:
-            pid = int(tmp.name.split(".")[-2])
-        except ValueError:
-            continue
+    for tmp, pid in partials(folder / RESULT):
         if not _pid_alive(pid):
             tmp.unlink(missing_ok=True)
 

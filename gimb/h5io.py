@@ -13,11 +13,12 @@ so a killed run never leaves a file that looks complete.
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import h5py
 import numpy as np
+
+from gimb.atomic import commit, temporary_path
 
 from gimb.results import RunOutput
 
@@ -28,7 +29,7 @@ def write_result(path: str | Path, output: RunOutput, attrs: dict) -> Path:
     """Write ``output`` atomically to ``path``; ``attrs`` become root attributes."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp = temporary_path(path)
     try:
         with h5py.File(tmp, "w") as f:
             dims_used = {d for s in output.series.values() for d in s.dims}
@@ -55,10 +56,9 @@ def write_result(path: str | Path, output: RunOutput, attrs: dict) -> Path:
             f.attrs["summary"] = json.dumps(output.summary)
             f.flush()
             f.attrs["status"] = COMPLETE
-        os.replace(tmp, path)
+        commit(tmp, path)
     finally:
-        if tmp.exists():
-            tmp.unlink()
+        tmp.unlink(missing_ok=True)
     return path
 
 

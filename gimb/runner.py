@@ -43,6 +43,8 @@ def run_case(case, out: str | Path | None = None, command_line: str = "",
              "start_time": started, "solve_time": solve_time}
     if run_key is not None:
         attrs["run_key"] = run_key
+    # The file cannot hold the time spent writing itself: its wall_time ends
+    # when writing begins; the summary's wall_time includes the write.
     attrs["wall_time"] = time.perf_counter() - t0
     write_result(out, output, attrs)
     summary = dict(output.summary)

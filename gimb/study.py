@@ -37,6 +37,7 @@ from typing import Iterator
 import yaml
 
 from gimb import __version__
+from gimb.atomic import atomic_write_text
 from gimb.config import parse_yaml, resolved
 from gimb.h5io import is_complete, read_attrs, read_summary
 from gimb.schema import ConfigError
@@ -79,17 +80,6 @@ def run_id(case, version: str = __version__) -> str:
     """16 hex digits of the SHA-256 of the canonical case and the gimb version."""
     text = f"{canonical(case)}\ngimb {version}"
     return hashlib.sha256(text.encode()).hexdigest()[:16]
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    """Write ``text`` under a temporary name and rename it into place."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        tmp.write_text(text)
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
 
 
 @dataclass(frozen=True)
