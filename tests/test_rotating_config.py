@@ -108,3 +108,13 @@ def test_cli_run_writes_histories_and_the_summary_keys(tmp_path):
             assert "units" in f[name].attrs
         assert f["balance_time"].shape == (s["n_balances"],)
         assert yaml.safe_load(f.attrs["case"])["coordinates"]["n_modes"] == 5
+
+
+def test_general_path_refuses_an_unstable_rk4_step(tmp_path):
+    """45 nodal coordinates reach 1.8e6 rad/s: a 1e-5 s RK4 step is beyond 2.78 / omega_max; the run
+    stops before integrating with one line naming the step and the limit (exit 1)."""
+    r = CliRunner().invoke(main, ["run", str(CONFIG), "--out", str(tmp_path / "x.h5"),
+                                  "--set", "coordinates={kind: nodal}", "--set", "integrator.path=general",
+                                  "--set", "integrator.time_step=1e-5"])
+    assert r.exit_code == 1
+    assert "integrator.time_step" in r.output and "stability" in r.output

@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from gimb.contact_beam import kinematics
+from gimb.errors import SimulationError
 from gimb.results import RunOutput
 from gimb.rotating_model import THETA, build_model, start
 from gimb.rotating_sim import SimOptions, simulate
@@ -36,6 +37,23 @@ def build(case):
     return model, q0, v0, opts
 
 
+RK4_STABILITY = 2.78  # |h * omega| limit of the classical Runge-Kutta method on the imaginary axis
+
+
+def check_step(model, opts) -> None:
+    """Refuse a general-path step beyond RK4's stability limit for the highest retained frequency."""
+    if opts.path != "general" or model.n_f == 0:
+        return
+    import scipy.linalg
+
+    w_max = float(np.sqrt(scipy.linalg.eigvalsh(model.K, model.body.M_ff)[-1]))
+    limit = RK4_STABILITY / w_max
+    if opts.time_step > limit:
+        raise SimulationError(f"integrator.time_step = {opts.time_step:g} s exceeds the RK4 stability limit "
+                              f"{limit:.3g} s of the highest retained frequency {w_max:.4g} rad/s "
+                              "(use fewer modes, a smaller step or the prescribed path)")
+
+
 def drive_work(model, h) -> np.ndarray:
     """Work of the drive up to each recorded time, J (see the module docstring)."""
     bt = np.array([b.t for b in h.balances])
@@ -49,6 +67,7 @@ def drive_work(model, h) -> np.ndarray:
 
 def solve_rotating(case) -> RunOutput:
     model, q0, v0, opts = build(case)
+    check_step(model, opts)
     h = simulate(model, opts, q0, v0)
     f, bs = model.f_slice, model.body_slice
     n_b = len(h.balances)
