@@ -20,11 +20,11 @@ from gimb.schema import ConfigError
 EXIT_CONFIG = 2
 
 
-def command_line(command: str, case_file, sets=(), **options) -> str:
+def command_line(command: str, case_file, sets=(), axes=(), **options) -> str:
     """The gimb command line that reproduces this invocation (from its parsed parameters)."""
     words = ["gimb", command, str(case_file)]
-    for item in sets:
-        words += ["--set", item]
+    words += [w for item in sets for w in ("--set", item)]
+    words += [w for item in axes for w in ("--axis", item)]
     for name, value in options.items():
         flag = "--" + name.replace("_", "-")
         if value is True:

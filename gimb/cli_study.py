@@ -8,7 +8,6 @@ when another ``gimb sweep`` holds the study, 130 when interrupted.
 from __future__ import annotations
 
 import json
-import shlex
 import signal
 import sys
 from contextlib import ExitStack, contextmanager
@@ -16,7 +15,7 @@ from pathlib import Path
 
 import click
 
-from gimb.cli import EXIT_CONFIG, fail_config, main
+from gimb.cli import EXIT_CONFIG, command_line, fail_config, main
 from gimb.schema import ConfigError
 
 EXIT_FAILED = 1
@@ -39,20 +38,6 @@ def _sigterm_as_interrupt():
         yield
     finally:
         signal.signal(signal.SIGTERM, previous)
-
-
-def sweep_command_line(case_file, sets=(), axes=(), **options) -> str:
-    """The ``gimb sweep`` command line of this invocation (from its parsed parameters)."""
-    words = ["gimb", "sweep", str(case_file)]
-    words += [w for item in sets for w in ("--set", item)]
-    words += [w for item in axes for w in ("--axis", item)]
-    for name, value in options.items():
-        flag = "--" + name.replace("_", "-")
-        if value is True:
-            words.append(flag)
-        elif value not in (None, False):
-            words += [flag, str(value)]
-    return " ".join(shlex.quote(w) for w in words)
 
 
 @main.command()
@@ -83,7 +68,7 @@ def sweep(case_file, sets, axes, name, jobs, scheduler, force, rerun_failed, fai
         plan = load_sweep(case_file, sets, axes, name)
     except ConfigError as exc:
         fail_config(exc)
-    cl = sweep_command_line(case_file, sets, axes, name=name, jobs=jobs, scheduler=scheduler, force=force,
+    cl = command_line("sweep", case_file, sets, axes, name=name, jobs=jobs, scheduler=scheduler, force=force,
                             rerun_failed=rerun_failed, fail_fast=fail_fast, runs_dir=runs_dir)
     out = sys.stdout
     progress = None
