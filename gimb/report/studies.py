@@ -175,8 +175,7 @@ def load_study(path: str | Path, name: str | None = None) -> Study:
     name = name or path.name
     config = STUDIES.get(name, f"configs/{name}.yaml")
     if not (path / "manifest.jsonl").is_file() and not (path / "study.yaml").is_file():
-        raise MissingSource(f"study {name!r}", path, sweep_command(name),
-                            "" if Path(config).exists() else f"{config} does not exist yet")
+        raise MissingSource(f"study {name!r}", path, sweep_command(name), _where_configs_are(config))
     entries = _entries_from_study_api(path)
     if entries is None:
         entries = read_manifest(path / "manifest.jsonl")
@@ -218,9 +217,14 @@ def load_run(name: str, runs_dir: str | Path = "runs") -> Record:
     path = run_result_path(name, runs_dir)
     spec = RUNS.get(name, RunSpec(name, f"configs/figures/{name}.yaml"))
     if not is_complete(path):
-        note = "" if Path(spec.config).exists() else f"{spec.config} does not exist yet"
+        note = _where_configs_are(spec.config)
         raise MissingSource(f"run {name!r}", path, run_command(spec, runs_dir), note)
     return Record(id=name, params={}, summary=read_summary(path), result=path, config=_config_from_result(path))
+
+
+def _where_configs_are(config: str) -> str:
+    """A hint when the command's case file is not where it is looked for (the repository root)."""
+    return "" if Path(config).exists() else f"run it from the repository root, where {config} is"
 
 
 def same_value(a, b) -> bool:
