@@ -100,12 +100,13 @@ def test_builders_read_real_runs(tmp_path):
     from gimb.config import load_case
     from gimb.runner import run_case
 
-    cfg = ROOT / "configs" / "figures"
+    cfg = ROOT / "configs"
     short = ["integrator.end_time=3e-4"]
-    run_case(load_case(cfg / "exact.yaml", short + ["output.points=400"]), run_result_path("exact", tmp_path))
-    run_case(load_case(cfg / "bar_20_nodes.yaml", short + ["bar.n_elements=5"]),
+    run_case(load_case(cfg / "figures" / "exact.yaml", short + ["output.points=400"]),
+             run_result_path("exact", tmp_path))
+    run_case(load_case(cfg / "rows" / "table2_20_nodes.yaml", short + ["bar.n_elements=5"]),
              run_result_path("bar_20_nodes", tmp_path))
-    run_case(load_case(cfg / "bar_20_modes.yaml", short + ["bar.n_elements=10", "coordinates.n_modes=5"]),
+    run_case(load_case(cfg / "rows" / "table3_e1.0.yaml", short + ["bar.n_elements=10", "coordinates.n_modes=5"]),
              run_result_path("bar_20_modes", tmp_path))
     for n in (2, 3, 4, 5, 6):
         paths = F.make_figure(n, tmp_path / "fig", tmp_path)

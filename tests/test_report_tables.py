@@ -210,7 +210,7 @@ def test_table1_reproduces_exact_fractions(tmp_path):
     from gimb.runner import run_case
     from gimb.report.studies import run_result_path
 
-    case = load_case(ROOT / "configs" / "figures" / "table1.yaml", ["integrator.end_time=2e-5"])
+    case = load_case(ROOT / "configs" / "rows" / "table1.yaml", ["integrator.end_time=2e-5"])
     run_case(case, run_result_path("table1", tmp_path))
     built = gather(PAPER["1"], tmp_path)
     exact = {"rigid_body": Fraction(-13, 74), "free_node": Fraction(135, 74),

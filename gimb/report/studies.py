@@ -44,10 +44,10 @@ class RunSpec:
 
 #: Single runs the tables and figures need beside the studies.
 RUNS: dict[str, RunSpec] = {
-    "table1": RunSpec("table1", "configs/figures/table1.yaml", (), "first balance, 3 elements, e = 1"),
+    "table1": RunSpec("table1", "configs/rows/table1.yaml", (), "first balance, 3 elements, e = 1"),
     "exact": RunSpec("exact", "configs/figures/exact.yaml", (), "exact St Venant solution"),
-    "bar_20_nodes": RunSpec("bar_20_nodes", "configs/figures/bar_20_nodes.yaml", (), "20 nodes, e = 1"),
-    "bar_20_modes": RunSpec("bar_20_modes", "configs/figures/bar_20_modes.yaml", (),
+    "bar_20_nodes": RunSpec("bar_20_nodes", "configs/rows/table2_20_nodes.yaml", (), "20 nodes, e = 1"),
+    "bar_20_modes": RunSpec("bar_20_modes", "configs/rows/table3_e1.0.yaml", (),
                             "20 modes of 100 elements, e = 1"),
     "rigid_beam": RunSpec("rigid_beam", "configs/rotating_beam.yaml", ("coordinates={kind: rigid}",),
                           "rotating beam, rigid solids"),

@@ -1,8 +1,0 @@
-# Table 1: the first impulse-momentum balance on a bar of three elements, e = 1.
-case: bar
-name: table1
-bar: {young_modulus: 2.1e11, density: 7.9e3, length: 0.3, area: 9.0e-4, n_elements: 3, mass_matrix: consistent}
-impactor: {mass: 2.133, velocity: 1.0}
-coordinates: {kind: nodal}
-impact: {restitution: 1.0}
-integrator: {method: newmark, gamma: 0.5, beta: 0.25, time_step: 1.0e-6, end_time: 6.0e-4}
