@@ -21,6 +21,14 @@ ROOT = Path(__file__).resolve().parents[1]
 PAPER = load_paper_values()
 
 
+def row_config(row: str, **sets) -> dict:
+    """The resolved case of a shipped row file (configs/rows), with dotted overrides (``bar__n_elements``)."""
+    from gimb.config import load_case, resolved
+
+    items = [f"{k.replace('__', '.')}={v}" for k, v in sets.items()]
+    return resolved(load_case(ROOT / "configs" / "rows" / f"{row}.yaml", items))
+
+
 def bar_summary(n_balances, duration, final_velocity, periods=None, energy_loss=0.0):
     periods = periods or [{"start": 0.0, "end": duration, "duration": duration,
                            "final_velocity": final_velocity, "n_balances": n_balances}]
@@ -51,11 +59,11 @@ def table2_study(tmp_path):
     two = [{"start": 0.0, "end": 1.82e-4, "duration": 1.82e-4, "final_velocity": -0.6874, "n_balances": 61},
            {"start": 2.48e-4, "end": 2.54e-4, "duration": 6e-6, "final_velocity": -0.69533, "n_balances": 2}]
     entries = [
-        {"params": {"bar.n_elements": 5}, "config": {"solver": "gimb", "bar": {"n_elements": 5}},
+        {"params": {"bar.n_elements": 5}, "config": row_config("table2_20_nodes", bar__n_elements=5),
          "summary": bar_summary(12, 1.56e-4, -0.70193)},
-        {"params": {"bar.n_elements": 10}, "config": {"solver": "gimb", "bar": {"n_elements": 10}},
+        {"params": {"bar.n_elements": 10}, "config": row_config("table2_20_nodes", bar__n_elements=10),
          "summary": bar_summary(31, 1.78e-4, -0.725)},
-        {"params": {"bar.n_elements": 20}, "config": {"solver": "gimb", "bar": {"n_elements": 20}},
+        {"params": {"bar.n_elements": 20}, "config": row_config("table2_20_nodes", bar__n_elements=20),
          "summary": bar_summary(63, 2.54e-4, -0.69533, two)},
         {"params": {"bar.n_elements": 40}, "status": "failed", "summary": None},
     ]
@@ -119,7 +127,7 @@ def test_table2_cells_deviation_and_agreement(table2_study, tmp_path):
 
 
 def test_last_digit_agreement():
-    rec = [load_run_like({"final_velocity": -0.6158, "n_balances": 352}, {"solver": "gimb", "impact": {"restitution": 0.0}})]
+    rec = [load_run_like({"final_velocity": -0.6158, "n_balances": 352}, row_config("table3_e0.0"))]
     built = build_table(PAPER["3"], rec)
     assert cell(built, "0", "final_velocity").agreement == LAST_DIGIT
 
@@ -183,7 +191,7 @@ def test_table6_is_a_distribution(tmp_path):
 
 
 def test_any_study_with_the_same_columns(tmp_path):
-    entries = [{"params": {"bar.n_elements": n}, "config": {"solver": "gimb", "bar": {"n_elements": n}},
+    entries = [{"params": {"bar.n_elements": n}, "config": row_config("table2_20_nodes", bar__n_elements=n),
                 "summary": bar_summary(n, 1e-4 * n / 20, -0.7)} for n in (20, 40, 80)]
     write_study(tmp_path / "mystudy", entries)
     r = CliRunner().invoke(main, ["report", "--study", str(tmp_path / "mystudy"), "--table", "2",
@@ -238,3 +246,20 @@ def test_reproduction_block_replaces_only_its_markers(tmp_path, table2_study):
     update_reproduction(path, reproduction_block(built))
     again = path.read_text()
     assert again.count(BEGIN) == 1 and again.endswith("Later text.\n") and "Section 3 text." in again
+
+
+def test_runs_differing_in_a_non_ensemble_value_are_separate_rows(tmp_path):
+    """A Table 4 study swept over e too: only e = 0 runs fill the paper's rows; the others are rows of their own."""
+    entries = []
+    for e in (0.0, 0.3):
+        for dt in (5.89e-7, 2.95e-7):
+            entries.append({"params": {"integrator.time_step": dt, "impact.restitution": e},
+                            "config": row_config("table4_dt5.89e-7", integrator__time_step=dt, impact__restitution=e),
+                            "summary": bar_summary(400 if e == 0 else 365, 2.47e-4, -0.42 if e == 0 else -0.57)})
+    write_study(tmp_path / "both", entries)
+    built = gather(PAPER["4"], tmp_path, study_path=tmp_path / "both")
+    printed = next(r for r in built.rows if r.key == "5.89e-7")
+    assert printed.n_runs == 1
+    assert cell(built, "5.89e-7", "n_balances").reproduced == 400
+    extra = [r for r in built.rows if "restitution=0.3" in r.label]
+    assert len(extra) == 2 and all(r.n_runs == 1 for r in extra)

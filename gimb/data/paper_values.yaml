@@ -35,7 +35,7 @@ flags:
     reason: >-
       the sum of torque impulses reduced to the beam's centre of gravity cannot be
       reproduced by any definition tried; the paper does not state its post-processing
-    evidence: "issue 4; gimb run configs/rotating_beam.yaml --json (sum_torque_impulse_cg)"
+    evidence: "REPRODUCTION.md (Table 6: the rotating beam); gimb run configs/rotating_beam.yaml --json (sum_torque_impulse_cg)"
   rigid_torque_cg: &rigid_torque_cg
     reason: >-
       M/2 = 0.6828/2 = 0.3414 rounds to 0.341; the printed 0.342 is what halving the rounded
@@ -45,7 +45,7 @@ flags:
     reason: >-
       printed as a magnitude: with an odd number of bending modes the sum of vertical
       impulses is negative; compared by absolute value
-    evidence: "issue 4; gimb run configs/rotating_beam.yaml --set coordinates.n_modes=5 --json (sum_vertical_impulse)"
+    evidence: "REPRODUCTION.md (Table 6: the rotating beam); gimb run configs/rotating_beam.yaml --set coordinates.n_modes=5 --json (sum_vertical_impulse)"
 
 tables:
   section3:
@@ -164,21 +164,21 @@ tables:
     rows:
       - key: "5"
         label: "5"
-        match: {solver: gimb, bar.n_elements: 5}
+        match: {solver: gimb, coordinates.kind: nodal, impact.restitution: 1.0, integrator.time_step: 1.0e-6, bar.n_elements: 5}
         cells:
           duration: {value: 1.56e-4, printed: "1.56"}
           final_velocity: {value: -0.702, printed: "-0.702"}
           n_balances: {value: 12, printed: "12"}
       - key: "10"
         label: "10"
-        match: {solver: gimb, bar.n_elements: 10}
+        match: {solver: gimb, coordinates.kind: nodal, impact.restitution: 1.0, integrator.time_step: 1.0e-6, bar.n_elements: 10}
         cells:
           duration: {value: 1.78e-4, printed: "1.78"}
           final_velocity: {value: -0.715, printed: "-0.715"}
           n_balances: {value: 30, printed: "30"}
       - key: "20"
         label: "20"
-        match: {solver: gimb, bar.n_elements: 20}
+        match: {solver: gimb, coordinates.kind: nodal, impact.restitution: 1.0, integrator.time_step: 1.0e-6, bar.n_elements: 20}
         cells:
           first_duration: {value: 1.82e-4, printed: "1.82"}
           duration: {value: 2.54e-4, printed: "2.54"}
@@ -213,7 +213,7 @@ tables:
     rows:
       - key: "1"
         label: "1"
-        match: {solver: gimb, impact.restitution: 1.0}
+        match: {solver: gimb, coordinates.kind: modal, coordinates.n_modes: 20, bar.n_elements: 100, integrator.time_step: 5.96788625770441e-7, impact.restitution: 1.0}
         cells:
           first_duration: {value: 1.71e-4, printed: "1.71"}
           duration: {value: 2.49e-4, printed: "2.49"}
@@ -221,7 +221,7 @@ tables:
           n_balances: {value: 49, printed: "49"}
       - key: "0.7"
         label: "0.7"
-        match: {solver: gimb, impact.restitution: 0.7}
+        match: {solver: gimb, coordinates.kind: modal, coordinates.n_modes: 20, bar.n_elements: 100, integrator.time_step: 5.96788625770441e-7, impact.restitution: 0.7}
         cells:
           first_duration: {value: 1.80e-4, printed: "1.80"}
           duration: {value: 2.46e-4, printed: "2.46"}
@@ -229,7 +229,7 @@ tables:
           n_balances: {value: 296, printed: "296"}
       - key: "0.3"
         label: "0.3"
-        match: {solver: gimb, impact.restitution: 0.3}
+        match: {solver: gimb, coordinates.kind: modal, coordinates.n_modes: 20, bar.n_elements: 100, integrator.time_step: 5.96788625770441e-7, impact.restitution: 0.3}
         cells:
           first_duration: {value: 1.86e-4, printed: "1.86"}
           duration: {value: 2.47e-4, printed: "2.47"}
@@ -237,7 +237,7 @@ tables:
           n_balances: {value: 338, printed: "338"}
       - key: "0"
         label: "0"
-        match: {solver: gimb, impact.restitution: 0.0}
+        match: {solver: gimb, coordinates.kind: modal, coordinates.n_modes: 20, bar.n_elements: 100, integrator.time_step: 5.96788625770441e-7, impact.restitution: 0.0}
         cells:
           first_duration: {value: 1.94e-4, printed: "1.94"}
           duration: {value: 2.46e-4, printed: "2.46"}
@@ -265,16 +265,16 @@ tables:
       n_balances: {label: Number of balances, unit: "1", kind: count, source: n_balances}
       energy_loss: {label: Energy loss, unit: "%", unit_label: "% of initial energy", source: energy_loss_percent}
     rows:
-      - {key: "5.89e-7", label: "5.89e-7", match: {solver: gimb, integrator.time_step: 5.89e-7},
+      - {key: "5.89e-7", label: "5.89e-7", match: {solver: gimb, bar.n_elements: 30, coordinates.kind: nodal, impact.restitution: 0.0, integrator.time_step: 5.89e-7},
          cells: {duration: {value: 2.47e-4, printed: "2.47"}, final_velocity: {value: -0.42, printed: "-0.42"},
                  n_balances: {value: 400, printed: "400"}, energy_loss: {value: 74, printed: "74%"}}}
-      - {key: "2.95e-7", label: "2.95e-7", match: {solver: gimb, integrator.time_step: 2.95e-7},
+      - {key: "2.95e-7", label: "2.95e-7", match: {solver: gimb, bar.n_elements: 30, coordinates.kind: nodal, impact.restitution: 0.0, integrator.time_step: 2.95e-7},
          cells: {duration: {value: 2.48e-4, printed: "2.48"}, final_velocity: {value: -0.58, printed: "-0.58"},
                  n_balances: {value: 731, printed: "731"}, energy_loss: {value: 52, printed: "52%"}}}
-      - {key: "9.82e-8", label: "9.82e-8", match: {solver: gimb, integrator.time_step: 9.82e-8},
+      - {key: "9.82e-8", label: "9.82e-8", match: {solver: gimb, bar.n_elements: 30, coordinates.kind: nodal, impact.restitution: 0.0, integrator.time_step: 9.82e-8},
          cells: {duration: {value: 2.51e-4, printed: "2.51"}, final_velocity: {value: -0.75, printed: "-0.75"},
                  n_balances: {value: 1954, printed: "1954"}, energy_loss: {value: 24, printed: "24%"}}}
-      - {key: "5.89e-8", label: "5.89e-8", match: {solver: gimb, integrator.time_step: 5.89e-8},
+      - {key: "5.89e-8", label: "5.89e-8", match: {solver: gimb, bar.n_elements: 30, coordinates.kind: nodal, impact.restitution: 0.0, integrator.time_step: 5.89e-8},
          cells: {duration: {value: 2.51e-4, printed: "2.51"}, final_velocity: {value: -0.73, printed: "-0.73"},
                  n_balances: {value: 3117, printed: "3117"}, energy_loss: {value: 16, printed: "16%"}}}
     choices:
@@ -288,16 +288,16 @@ tables:
     row_key: integrator.time_step
     columns: *step_columns
     rows:
-      - {key: "5.89e-7", label: "5.89e-7", match: {solver: gimb, integrator.time_step: 5.89e-7},
+      - {key: "5.89e-7", label: "5.89e-7", match: {solver: gimb, bar.n_elements: 30, coordinates.kind: nodal, impact.restitution: 0.3, integrator.time_step: 5.89e-7},
          cells: {duration: {value: 2.47e-4, printed: "2.47"}, final_velocity: {value: -0.57, printed: "-0.57"},
                  n_balances: {value: 365, printed: "365"}, energy_loss: {value: 54, printed: "54%"}}}
-      - {key: "2.95e-7", label: "2.95e-7", match: {solver: gimb, integrator.time_step: 2.95e-7},
+      - {key: "2.95e-7", label: "2.95e-7", match: {solver: gimb, bar.n_elements: 30, coordinates.kind: nodal, impact.restitution: 0.3, integrator.time_step: 2.95e-7},
          cells: {duration: {value: 2.48e-4, printed: "2.48"}, final_velocity: {value: -0.69, printed: "-0.69"},
                  n_balances: {value: 680, printed: "680"}, energy_loss: {value: 34, printed: "34%"}}}
-      - {key: "9.82e-8", label: "9.82e-8", match: {solver: gimb, integrator.time_step: 9.82e-8},
+      - {key: "9.82e-8", label: "9.82e-8", match: {solver: gimb, bar.n_elements: 30, coordinates.kind: nodal, impact.restitution: 0.3, integrator.time_step: 9.82e-8},
          cells: {duration: {value: 2.51e-4, printed: "2.51"}, final_velocity: {value: -0.73, printed: "-0.73"},
                  n_balances: {value: 1849, printed: "1849"}, energy_loss: {value: 14, printed: "14%"}}}
-      - {key: "5.89e-8", label: "5.89e-8", match: {solver: gimb, integrator.time_step: 5.89e-8},
+      - {key: "5.89e-8", label: "5.89e-8", match: {solver: gimb, bar.n_elements: 30, coordinates.kind: nodal, impact.restitution: 0.3, integrator.time_step: 5.89e-8},
          cells: {duration: {value: 2.51e-4, printed: "2.51"}, final_velocity: {value: -0.72, printed: "-0.72"},
                  n_balances: {value: 2907, printed: "2907"}, energy_loss: {value: 9, printed: "9%"}}}
     choices:

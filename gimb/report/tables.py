@@ -148,9 +148,10 @@ def _label(value) -> str:
 
 
 def _extra_row_key(table: PaperTable, r: Record, group_by: tuple[str, ...] | None) -> tuple[str, str]:
-    keys = group_by or ((table.row_key,) if table.row_key else None)
-    if keys is None:
-        keys = tuple(k for k in sorted(r.params) if k != table.ensemble)
+    # Runs are pooled only over the table's ensemble axis: two runs that differ in
+    # any other swept value are different rows, not members of one distribution.
+    keys = group_by or tuple(k for k in sorted(r.params) if k != table.ensemble) or \
+        ((table.row_key,) if table.row_key else ())
     parts = [(k, r.value(k)) for k in keys]
     if len(parts) == 1:
         return f"{parts[0][0]}={parts[0][1]!r}", _label(parts[0][1])
@@ -179,7 +180,8 @@ def build_table(table: PaperTable, records: list[Record], *, sources=(), missing
     records : list of Record
         Done runs; each goes to the first printed row it matches (a row without
         ``match`` takes every run), or to a row of its own keyed by
-        ``group_by`` (default: the table's row key, else the swept parameters).
+        ``group_by`` (default: the swept parameters other than the table's
+        ensemble axis, else the table's row key).
     """
     groups: dict[str, list[Record]] = {r.key: [] for r in table.rows}
     extra: dict[str, tuple[str, list[Record]]] = {}
