@@ -20,7 +20,7 @@ bar: {young_modulus: 2.1e11, density: 7.9e3, length: 0.3, area: 9.0e-4, n_elemen
 impactor: {mass: 2.133, velocity: 1.0}
 coordinates: {kind: nodal}
 impact: {restitution: 1.0}
-integrator: {time_step: 1.0e-7, end_time: 6.0e-4}
+integrator: {time_step: 5.0e-8, end_time: 6.0e-4}   # runs long enough that a signal lands mid-sweep
 sweep:
   name: slow
   axes:
