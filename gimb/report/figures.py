@@ -67,27 +67,39 @@ def plot_exact_displacements(t, u_m, u_f, periods=(), number=2, caption=CAPTIONS
     periods : list of dict
         Contact periods (``start``, ``end`` in s), shaded.
     """
+    def draw(ax):
+        ax.plot(t * US, u_f * MM, "-", color="C0", label="free-contact section of the bar")
+        ax.plot(t * US, u_m * MM, "--", color="C3", label="rigid body (impactor)")
+        ax.set_ylabel("displacement u (mm)")
+
+    return _whole_and_second_period(draw, periods, np.concatenate([t, t]), np.concatenate([u_f, u_m]) * MM,
+                                    number, caption)
+
+
+def _whole_and_second_period(draw, periods, ty, y, number, caption) -> Figure:
+    """The whole impact, and beside it a zoom on the second contact period when there is one.
+
+    ``draw(ax)`` plots the curves on one axes; ``y`` (sampled at ``ty``) sets the zoom's range.
+    """
     two = len(periods or []) > 1
     fig, axes = plt.subplots(1, 2 if two else 1, figsize=(9 if two else 7, 4.2), layout="constrained",
                              squeeze=False)
     axes = axes[0]
     for ax in axes:
         _shade_periods(ax, periods)
-        ax.plot(t * US, u_f * MM, "-", color="C0", label="free-contact section of the bar")
-        ax.plot(t * US, u_m * MM, "--", color="C3", label="rigid body (impactor)")
+        draw(ax)
         ax.set_xlabel("time t (µs)")
-        ax.set_ylabel("displacement u (mm)")
         ax.grid(alpha=0.3)
     axes[0].legend(loc="best", fontsize=8)
     axes[0].set_title("whole impact", fontsize=9)
     if two:
-        _zoom(axes[1], t, np.concatenate([u_f, u_m]) * MM, np.concatenate([t, t]), periods[1])
+        _zoom(axes[1], ty, y, periods[1])
         axes[1].set_title("second period of contact", fontsize=9)
     _title(fig, number, caption)
     return fig
 
 
-def _zoom(ax, t, y, ty, period) -> None:
+def _zoom(ax, ty, y, period) -> None:
     """Limit ``ax`` to a window of a few durations around ``period`` (``y`` sampled at ``ty``)."""
     pad = max(period["end"] - period["start"], 1e-7)
     lo, hi = period["start"] - 3 * pad, period["end"] + 3 * pad
@@ -113,25 +125,13 @@ def plot_exact_stress(t, sigma, periods=(), sigma0=None, number=3, caption=CAPTI
     sigma0 : float, optional
         v0 sqrt(E rho), Pa, drawn as a reference line.
     """
-    two = len(periods or []) > 1
-    fig, axes = plt.subplots(1, 2 if two else 1, figsize=(9 if two else 7, 4.2), layout="constrained",
-                             squeeze=False)
-    axes = axes[0]
-    for ax in axes:
-        _shade_periods(ax, periods)
+    def draw(ax):
         ax.plot(t * US, sigma * MPA, "-", color="C0", label="contact stress σ(0, t), exact")
         if sigma0 is not None:
             ax.axhline(sigma0 * MPA, color="0.4", ls=":", lw=1, label="σ0 = v0 √(Eρ)")
-        ax.set_xlabel("time t (µs)")
         ax.set_ylabel("contact stress σ (MPa)")
-        ax.grid(alpha=0.3)
-    axes[0].legend(loc="best", fontsize=8)
-    axes[0].set_title("whole impact", fontsize=9)
-    if two:
-        _zoom(axes[1], t, sigma * MPA, t, periods[1])
-        axes[1].set_title("second period of contact", fontsize=9)
-    _title(fig, number, caption)
-    return fig
+
+    return _whole_and_second_period(draw, periods, t, sigma * MPA, number, caption)
 
 
 def plot_numerical_vs_exact(t, u_f, u_m, t_exact, u_f_exact, label, number, caption) -> Figure:
