@@ -24,7 +24,8 @@ time since the piece began and ``P`` a polynomial, so each piece is a row of
 coefficients obtained in closed form from the piece one return time ``T``
 earlier (method of steps).  Separations are zeros of a polynomial, re-contacts
 zeros of a closed-form gap; both are bracketed between the critical points of
-the function and located with ``scipy.optimize.brentq``.  Internally time is
+the function and located with ``scipy.optimize.brentq`` (the piece algebra is
+in :mod:`gimb.exp_poly`).  Internally time is
 measured in ``T``, velocities in ``v0``, displacements in ``v0 T``.
 """
 
@@ -37,10 +38,10 @@ import numpy as np
 from numpy.polynomial import polynomial as P
 from scipy.optimize import brentq
 
+from gimb.exp_poly import exp_poly_integral, first_fall, moments, real_roots, shift, trim
+
 # Largest beta * tau on one piece: keeps the series of the exponential moments short.
 _X_MAX = 8.0
-# Trailing coefficients below this fraction of a piece's size are round-off and dropped.
-_TRIM = 1e-18
 
 
 @dataclass(frozen=True)
@@ -82,84 +83,6 @@ class EnergySplit:
         return self.impactor_kinetic + self.bar_kinetic + self.bar_strain
 
 
-def _shift(c: np.ndarray, d: float) -> np.ndarray:
-    """Coefficients in ``tau`` of ``p(d + tau)`` (Horner's scheme on polynomials)."""
-    q = np.array([c[-1]], dtype=float)
-    for ck in c[-2::-1]:
-        nq = np.zeros(len(q) + 1)
-        nq[1:] += q
-        nq[:-1] += d * q
-        nq[0] += ck
-        q = nq
-    return q
-
-
-def _trim(c: np.ndarray, h: float) -> np.ndarray:
-    size = np.abs(c) * h ** np.arange(len(c))
-    keep = len(c)
-    while keep > 1 and size[keep - 1] <= _TRIM * size.sum():
-        keep -= 1
-    return c[:keep].copy()
-
-
-def _moments(tau: np.ndarray, b: float, n: int) -> np.ndarray:
-    """``E_k = int_0^tau s^k exp(-b s) ds``, k < n, shape ``tau.shape + (n,)``.
-
-    Series of positive terms, ``E_k = tau^(k+1) e^-x sum_j x^j / ((k+1)...(k+1+j))``
-    with ``x = b tau``: exact to round-off for every ``b`` (no 1/b cancellation).
-    """
-    tau = np.asarray(tau, dtype=float)[..., None]
-    k = np.arange(n)
-    x = b * tau
-    term = np.broadcast_to(1.0 / (k + 1.0), tau.shape[:-1] + (n,)).copy()
-    total = term.copy()
-    for j in range(1, 400):
-        term *= x / (k + 1.0 + j)
-        total += term
-        if not (term > 1e-17 * total).any():
-            break
-    return tau ** (k + 1) * np.exp(-x) * total
-
-
-def _exp_poly_integral(c: np.ndarray, b: float, tau: float) -> float:
-    """``int_0^tau exp(-b s) sum_k c_k s^k ds`` (the series of :func:`_moments`, one scalar ``tau``)."""
-    x, total = b * tau, 0.0
-    for k, ck in enumerate(c):
-        term = 1.0 / (k + 1)
-        s, j = term, 0
-        while term > 1e-17 * s:
-            j += 1
-            term *= x / (k + 1 + j)
-            s += term
-        total += ck * tau ** (k + 1) * s
-    return total * math.exp(-x)
-
-
-def _real_roots(c: np.ndarray, h: float) -> list[float]:
-    """Candidate real roots of a polynomial in (0, h) (real parts; extra points do no harm)."""
-    c = np.trim_zeros(np.asarray(c, dtype=float), "b")
-    if len(c) < 2:
-        return []
-    r = P.polyroots(c)
-    r = r.real[(np.abs(r.imag) <= 1e-6 * max(h, 1.0))]
-    return [float(x) for x in r if 0.0 < x < h]
-
-
-def _first_fall(F, pts: list[float], h: float) -> float | None:
-    """First point where ``F`` falls below zero, given points between which ``F`` is monotone."""
-    pts = np.unique(np.clip(pts + [0.0, h], 0.0, h))
-    vals = np.array([F(p) for p in pts])
-    neg = np.flatnonzero(vals < 0.0)
-    if len(neg) == 0:
-        return None
-    k = neg[0]
-    if k == 0:
-        return 0.0
-    a, b = pts[k - 1], pts[k]
-    if vals[k - 1] == 0.0:
-        return float(a)
-    return float(brentq(F, a, b, xtol=1e-16 * max(h, 1e-300), rtol=4 * np.finfo(float).eps))
-
 
 def _contact_segment(Q: np.ndarray, v: float, b: float, h: float):
     """One segment in contact: the delay equation in closed form.
@@ -171,13 +94,13 @@ def _contact_segment(Q: np.ndarray, v: float, b: float, h: float):
     """
     V = P.polysub([v], 2.0 * b * P.polyint(Q))     # v = exp(-b tau) V(tau)
     S = P.polyadd(V, 2.0 * Q)                     # s / sigma0 = exp(-b tau) S(tau)
-    pts = _real_roots(P.polyder(S), h) + list(np.linspace(0.0, h, 9))
-    tau = _first_fall(lambda x: P.polyval(x, S), pts, h)
+    pts = real_roots(P.polyder(S), h) + list(np.linspace(0.0, h, 9))
+    tau = first_fall(lambda x: P.polyval(x, S), pts, h)
     stop = h if tau is None else tau
     peak = (-math.inf, 0.0)
-    for x in [0.0, stop] + [x for x in _real_roots(P.polysub(P.polyder(S), b * S), h) if x < stop]:
+    for x in [0.0, stop] + [x for x in real_roots(P.polysub(P.polyder(S), b * S), h) if x < stop]:
         peak = max(peak, (math.exp(-b * x) * P.polyval(x, S), x))
-    du = _exp_poly_integral(V, b, stop) if stop > 0.0 else 0.0
+    du = exp_poly_integral(V, b, stop) if stop > 0.0 else 0.0
     return tau, stop, P.polyadd(V, Q), math.exp(-b * stop) * P.polyval(stop, V), du, peak
 
 
@@ -190,19 +113,19 @@ def _free_segment(Q: np.ndarray, v: float, gap: float, b: float, h: float, just_
     ``tau`` (None: none), the length covered, phi's new piece and the gap at the end.
     """
     def g(x):
-        return gap - 2.0 * _exp_poly_integral(Q, b, x) - v * x
+        return gap - 2.0 * exp_poly_integral(Q, b, x) - v * x
 
     def dg(x):
         return -2.0 * math.exp(-b * x) * P.polyval(x, Q) - v
 
-    crit = sorted(set(_real_roots(P.polysub(P.polyder(Q), b * Q), h) + list(np.linspace(0.0, h, 9))))
+    crit = sorted(set(real_roots(P.polysub(P.polyder(Q), b * Q), h) + list(np.linspace(0.0, h, 9))))
     pts = list(crit)
     for a, z in zip(crit[:-1], crit[1:]):
         if dg(a) * dg(z) < 0.0:
             pts.append(brentq(dg, a, z, xtol=1e-16 * h, rtol=4 * np.finfo(float).eps))
     if just_separated:     # the gap opens from an exact zero; ignore round-off right at it
         pts = [x for x in pts if x == 0.0 or x > 1e-9 * h]
-    tau = _first_fall(g, pts, h)
+    tau = first_fall(g, pts, h)
     if tau == 0.0 and just_separated:
         tau = None
     stop = h if tau is None else tau
@@ -292,12 +215,12 @@ class StVenantSolution:
 
     def _f(self, s) -> np.ndarray:
         i, tau, inside = self._locate(s, np.zeros(np.shape(s), bool))
-        val = self.f_start[i] + np.sum(self.coefs[i] * _moments(tau, self._b, self.coefs.shape[1]), axis=-1)
+        val = self.f_start[i] + np.sum(self.coefs[i] * moments(tau, self._b, self.coefs.shape[1]), axis=-1)
         return np.where(inside, val, 0.0)
 
     def _q(self, s) -> np.ndarray:
         i, tau, inside = self._locate(s, np.zeros(np.shape(s), bool))
-        mom = _moments(tau, 2.0 * self._b, self.coefs_sq.shape[1])
+        mom = moments(tau, 2.0 * self._b, self.coefs_sq.shape[1])
         val = self.q_start[i] + np.sum(self.coefs_sq[i] * mom, axis=-1)
         return np.where(inside, val, 0.0)
 
@@ -475,7 +398,7 @@ def st_venant(E: float, rho: float, A: float, L: float, m: float, v0: float, end
             Q = np.zeros(1)
         else:
             d = max(t - 1.0 - starts[jd], 0.0)
-            Q = math.exp(-b * d) * _shift(coefs[jd], d)
+            Q = math.exp(-b * d) * shift(coefs[jd], d)
         t_next = min(brk, end, t + hmax)
         if not contact and sep is not None and v <= 0.0:
             t_next = min(t_next, sep + 2.0)
@@ -489,13 +412,13 @@ def st_venant(E: float, rho: float, A: float, L: float, m: float, v0: float, end
             tau, stop, piece, gap = _free_segment(Q, v, gap, b, h, just_separated)
             u += v * stop
         if stop > 0.0:
-            c = _trim(np.asarray(piece, dtype=float), stop)
+            c = trim(np.asarray(piece, dtype=float), stop)
             starts.append(t)
             coefs.append(c)
             f_start.append(f_now)
             q_start.append(q_now)
-            f_now += _exp_poly_integral(c, b, stop)
-            q_now += _exp_poly_integral(P.polymul(c, c), 2.0 * b, stop)
+            f_now += exp_poly_integral(c, b, stop)
+            q_now += exp_poly_integral(P.polymul(c, c), 2.0 * b, stop)
             just_separated = False
         t = t_next if tau is None else t + stop
         if t >= brk:
