@@ -21,6 +21,7 @@ from gimb import schema as S
 from gimb.bar import assemble_bar
 from gimb.cases.bar_exact import solve_exact
 from gimb.cases.bar_gimb import solve_gimb
+from gimb.cases.common import CoordinatesSpec, coordinates
 from gimb.reduction import lowest_modes
 from gimb.schema import ConfigError
 
@@ -43,12 +44,6 @@ class BarSpec:
 class ImpactorSpec:
     mass: float
     velocity: float
-
-
-@dataclass(frozen=True)
-class CoordinatesSpec:
-    kind: str
-    n_modes: int | None
 
 
 @dataclass(frozen=True)
@@ -113,21 +108,6 @@ def _impactor(raw) -> ImpactorSpec:
     return ImpactorSpec(mass=S.number(d, "mass", p, positive=True), velocity=v)
 
 
-def _coordinates(raw, n_free: int) -> CoordinatesSpec:
-    p = "coordinates"
-    d = S.section(raw, p, {"kind", "n_modes"})
-    kind = S.choice(d, "kind", p, ("nodal", "modal"))
-    if kind == "nodal":
-        if d.get("n_modes") is not None:
-            raise ConfigError("coordinates.n_modes", d["n_modes"], "no n_modes with kind: nodal")
-        return CoordinatesSpec(kind, None)
-    n_modes = S.integer(d, "n_modes", p, low=1)
-    if n_modes > n_free:
-        raise ConfigError("coordinates.n_modes", n_modes,
-                          f"at most the {n_free} free degrees of freedom of bar.n_elements = {n_free}")
-    return CoordinatesSpec(kind, n_modes)
-
-
 def _impact(raw) -> ImpactSpec:
     p = "impact"
     d = S.section(raw, p, {"restitution", "penetration_tolerance", "max_balances", "period_gap"})
@@ -186,7 +166,8 @@ def parse(raw: dict) -> BarCase:
     return BarCase(
         case="bar", name=name, description=desc, solver=solver, bar=bar,
         impactor=_impactor(raw.get("impactor", S.MISSING)),
-        coordinates=_coordinates(raw.get("coordinates", S.MISSING), bar.n_elements),
+        coordinates=coordinates(raw.get("coordinates", S.MISSING), ("nodal", "modal"), bar.n_elements,
+                                "bar.n_elements", bar.n_elements),
         impact=_impact(raw.get("impact", S.MISSING)),
         integrator=_integrator(raw.get("integrator", S.MISSING)),
         output=_output(raw.get("output", S.MISSING)),

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from gimb import schema as S
+from gimb.cases.common import CoordinatesSpec, coordinates
 from gimb.impact_logic import DETECTIONS
 from gimb.rotating_sim import PATHS
 from gimb.schema import ConfigError
@@ -59,12 +60,6 @@ class RigidBodySpec:
 class DriveSpec:
     angular_velocity: float
     constraint: bool
-
-
-@dataclass(frozen=True)
-class CoordinatesSpec:
-    kind: str
-    n_modes: int | None
 
 
 @dataclass(frozen=True)
@@ -143,21 +138,6 @@ def _rigid_body(raw, beam: BeamSpec, drive: DriveSpec) -> RigidBodySpec:
     return RigidBodySpec(mass=S.number(d, "mass", p, positive=True), velocity=v, initial_gap=gap)
 
 
-def _coordinates(raw, n_free: int, n_elements: int) -> CoordinatesSpec:
-    p = "coordinates"
-    d = S.section(raw, p, {"kind", "n_modes"})
-    kind = S.choice(d, "kind", p, ("modal", "nodal", "rigid"))
-    if kind != "modal":
-        if d.get("n_modes") is not None:
-            raise ConfigError("coordinates.n_modes", d["n_modes"], f"no n_modes with kind: {kind}")
-        return CoordinatesSpec(kind, None)
-    n_modes = S.integer(d, "n_modes", p, low=1)
-    if n_modes > n_free:
-        raise ConfigError("coordinates.n_modes", n_modes,
-                          f"at most the {n_free} free degrees of freedom of beam.n_elements = {n_elements}")
-    return CoordinatesSpec(kind, n_modes)
-
-
 def _impact(raw) -> ImpactSpec:
     p = "impact"
     d = S.section(raw, p, {"restitution", "tolerance", "calls_after_impact", "detection", "max_balances"})
@@ -211,7 +191,8 @@ def parse(raw: dict) -> RotatingBeamCase:
     return RotatingBeamCase(
         case="rotating_beam", name=name, description=desc, beam=beam,
         rigid_body=_rigid_body(raw.get("rigid_body", S.MISSING), beam, drive), drive=drive,
-        coordinates=_coordinates(raw.get("coordinates", S.MISSING), 3 * beam.n_elements, beam.n_elements),
+        coordinates=coordinates(raw.get("coordinates", S.MISSING), ("modal", "nodal", "rigid"),
+                                3 * beam.n_elements, "beam.n_elements", beam.n_elements),
         impact=_impact(raw.get("impact", S.MISSING)),
         integrator=_integrator(raw.get("integrator", S.MISSING), drive),
         output=_output(raw.get("output", S.MISSING)),

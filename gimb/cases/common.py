@@ -1,0 +1,34 @@
+"""Case-file sections that several case types share."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from gimb import schema as S
+from gimb.schema import ConfigError
+
+
+@dataclass(frozen=True)
+class CoordinatesSpec:
+    """The flexible body's coordinates: ``kind`` and, for ``modal``, the number of modes."""
+
+    kind: str
+    n_modes: int | None
+
+
+def coordinates(raw, kinds: tuple[str, ...], n_free: int, n_elements_key: str, n_elements: int) -> CoordinatesSpec:
+    """The ``coordinates`` section: ``{kind: modal, n_modes: N}`` (N up to the free DOFs) or another kind."""
+    p = "coordinates"
+    d = S.section(raw, p, {"kind", "n_modes"})
+    kind = S.choice(d, "kind", p, kinds)
+    if kind != "modal":
+        if d.get("n_modes") is not None:
+            raise ConfigError("coordinates.n_modes", d["n_modes"],
+                              f"no n_modes with kind: {kind} (to change the kind from the command line, "
+                              f"replace the section: --set 'coordinates={{kind: {kind}}}')")
+        return CoordinatesSpec(kind, None)
+    n_modes = S.integer(d, "n_modes", p, low=1)
+    if n_modes > n_free:
+        raise ConfigError("coordinates.n_modes", n_modes,
+                          f"at most the {n_free} free degrees of freedom of {n_elements_key} = {n_elements}")
+    return CoordinatesSpec(kind, n_modes)
