@@ -32,7 +32,8 @@ impact:
   detection: locate            # or every_step (the paper's program)
   max_balances: 10000
 integrator:
-  path: prescribed             # exact modal propagation under the drive; general: eqs. (1)-(3), RK4
+  path: prescribed             # exact modal propagation under the drive; general: eqs. (1)-(3),
+                               # method rk4 (fixed step) or dopri5 (variable step: rtol, atol, max_step)
   time_step: 1.0e-6            # s, detection step (and the RK4 step of the general path)
   end_time: 0.03               # s
 output: {every: 10}

@@ -5,7 +5,9 @@ At every evaluation the augmented system of eq. (3)
     ``[M  C_q^T; C_q  0] [q''; lambda] = [Q - K q; Q_c]``
 
 is solved for the accelerations and the Lagrange multipliers, and the
-resulting ODE is advanced by the classical fourth-order Runge-Kutta method.
+resulting ODE is advanced by the classical fourth-order Runge-Kutta method
+(fixed step) or by the Dormand-Prince 5(4) pair, whose embedded error
+estimate lets the caller choose each step (variable step).
 The constraints are kept satisfied by projecting the coordinates and
 velocities back onto ``C = 0`` and ``C_q q' + C_t = 0`` after every step
 (mass-weighted least-squares correction, Newton iterations for the positions);
@@ -118,3 +120,49 @@ def violation(sys: ConstrainedSystem, s: State) -> tuple[float, float]:
         return 0.0, 0.0
     return (float(np.max(np.abs(c.C(s.q, s.t)))),
             float(np.max(np.abs(c.velocity_violation(s.q, s.v, s.t)))))
+
+
+# Dormand-Prince 5(4): nodes, stage weights, fifth-order weights and the error weights (b5 - b4).
+_DP_C = (0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0)
+_DP_A = (
+    (),
+    (1 / 5,),
+    (3 / 40, 9 / 40),
+    (44 / 45, -56 / 15, 32 / 9),
+    (19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729),
+    (9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656),
+    (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84),
+)
+_DP_E = (71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40)
+
+
+def dopri5_step(sys: ConstrainedSystem, s: State, dt: float, rtol: float, atol: float,
+                projection: bool = True) -> tuple[State, float]:
+    """One Dormand-Prince 5(4) step of length ``dt`` and its scaled error estimate.
+
+    Returns the fifth-order state (projected onto the constraints) and
+    ``err = rms(e / (atol + rtol max(|y|, |y_new|)))`` over coordinates and
+    velocities: the step is acceptable when ``err <= 1``.
+    """
+    t, y = s.t, np.concatenate([s.q, s.v])
+    n = s.q.shape[0]
+    k = []
+    for i in range(7):
+        yi = y if i == 0 else y + dt * sum(a * kj for a, kj in zip(_DP_A[i], k))
+        acc, _ = evaluate(sys, t + _DP_C[i] * dt, yi[:n], yi[n:])
+        k.append(np.concatenate([yi[n:], acc]))
+    y_new = y + dt * sum(a * kj for a, kj in zip(_DP_A[6], k))  # the last stage is at y_new (FSAL)
+    e = dt * sum(w * kj for w, kj in zip(_DP_E, k))
+    scale = atol + rtol * np.maximum(np.abs(y), np.abs(y_new))
+    err = float(np.sqrt(np.mean((e / scale) ** 2)))
+    new = State(t + dt, y_new[:n], y_new[n:])
+    return (project(sys, new) if projection else new), err
+
+
+def next_step(dt: float, err: float, order: int = 5, safety: float = 0.9, grow: float = 5.0,
+              shrink: float = 0.2) -> float:
+    """Step size after a step of ``dt`` with scaled error ``err`` (standard controller)."""
+    if err == 0.0:
+        return dt * grow
+    return dt * min(grow, max(shrink, safety * err ** (-1.0 / order)))
+

@@ -48,6 +48,11 @@ class SimOptions:
     path: str = "prescribed"
     record_every: int = 1
     projection: bool = True
+    method: str = "rk4"
+    rtol: float = 1e-8
+    atol: float = 1e-12
+    max_step: float | None = None
+    min_step: float | None = None
 
 
 @dataclass(frozen=True)
@@ -72,6 +77,7 @@ class RotatingHistory:
     n_steps: int
     n_step_end_balances: int
     reference_velocity_jump: float
+    n_rejected_steps: int = 0
 
 
 def _check_count(balances: list, p: SimOptions, t: float) -> None:
@@ -94,9 +100,32 @@ def _kin(m, s: dae.State):
     return k.d_n[0], k.v_n[0], float(k.gap[0])
 
 
+def general_stepper(sys: dae.ConstrainedSystem, p: SimOptions):
+    """``step(s, h) -> (state, err)``: RK4 (``err`` 0, fixed step) or Dormand-Prince 5(4) (variable step)."""
+    if p.method == "dopri5":
+        return partial(_dopri5, sys, p)
+    return lambda s, h: (dae.rk4_step(sys, s, h, p.projection), 0.0)
+
+
+def _dopri5(sys, p: SimOptions, s: dae.State, h: float):
+    return dae.dopri5_step(sys, s, h, p.rtol, p.atol, p.projection)
+
+
 def simulate_general(m: RotatingBeamModel, p: SimOptions, q0: np.ndarray, v0: np.ndarray) -> RotatingHistory:
-    """Integrate eqs. (1)-(3) with RK4 and the impact logic of section 5.1."""
+    """Integrate eqs. (1)-(3) with the impact logic of section 5.1.
+
+    ``p.method`` ``rk4`` takes fixed steps of ``p.time_step``; ``dopri5``
+    chooses each step from the embedded error estimate (``rtol``, ``atol``),
+    starting from ``p.time_step`` and restarting from it after every balance,
+    as the paper's variable-step code did, never longer than ``max_step``
+    (default ``time_step``: contact is checked at least that often) and
+    failing below ``min_step``.  Contact is checked after every accepted step.
+    """
     sys = system(m)
+    step = general_stepper(sys, p)
+    variable = p.method == "dopri5"
+    max_step = p.max_step or p.time_step
+    min_step = p.min_step or p.time_step * 1e-6
     s = dae.project(sys, dae.State(0.0, q0.copy(), v0.copy()))
     dn, vn, _ = _kin(m, s)
     mem = il.start_memory(dn, vn)
@@ -116,7 +145,7 @@ def simulate_general(m: RotatingBeamModel, p: SimOptions, q0: np.ndarray, v0: np
         rec["viol"].append(dae.violation(sys, st))
 
     def g_at(tau: float) -> float:
-        d, _, _ = _kin(m, dae.rk4_step(sys, s, tau, p.projection))
+        d, _, _ = _kin(m, step(s, tau)[0])
         return float(il.side(mem, d))
 
     balances: list[BalanceRecord] = []
@@ -124,9 +153,20 @@ def simulate_general(m: RotatingBeamModel, p: SimOptions, q0: np.ndarray, v0: np
     n_steps = n_end = 0
     eps = 1e-9 * p.time_step
     k = 0
+    dt = p.time_step
+    n_rejected = 0
     while s.t < p.end_time - eps:
-        h = min(p.time_step, p.end_time - s.t)
-        new = dae.rk4_step(sys, s, h, p.projection)
+        h = min(dt, p.end_time - s.t)
+        new, err = step(s, h)
+        if variable:
+            if not err <= 1.0:  # also catches a non-finite estimate
+                dt = dae.next_step(h, err) if np.isfinite(err) else 0.2 * h
+                n_rejected += 1
+                if dt < min_step:
+                    raise SimulationError(f"step-size floor integrator.min_step = {min_step:g} s reached "
+                                          f"at t = {s.t:.6g} s")
+                continue
+            dt = min(dae.next_step(h, err), max_step)
         n_steps += 1
         if not (np.isfinite(new.q).all() and np.isfinite(new.v).all()):
             raise SimulationError(f"non-finite state at t = {new.t:.6g} s")
@@ -145,7 +185,7 @@ def simulate_general(m: RotatingBeamModel, p: SimOptions, q0: np.ndarray, v0: np
                 kind, lo = "root", _PROBE * h
             if kind == "root":
                 tau = _root(g_at, lo, h)
-                new = dae.rk4_step(sys, s, tau, p.projection)
+                new = step(s, tau)[0]
                 dn_new, vn_new, gap = _kin(m, new)
                 event = bool(il.approaching(mem, vn_new))
             elif kind == "penetrated":
@@ -159,6 +199,7 @@ def simulate_general(m: RotatingBeamModel, p: SimOptions, q0: np.ndarray, v0: np
             mem = il.after_balance(mem, dn, vn, p.calls_after_impact)
             new = dae.State(new.t, new.q, new.v + b.dv)
             dn_new, vn_new, _ = _kin(m, new)
+            dt = p.time_step  # the variable-step integrator restarts after a balance
         s, dn, vn = new, dn_new, vn_new
         k += 1
         if k % p.record_every == 0 or s.t >= p.end_time - eps:
@@ -167,7 +208,7 @@ def simulate_general(m: RotatingBeamModel, p: SimOptions, q0: np.ndarray, v0: np
         t=np.array(rec["t"]), q=np.array(rec["q"]), v=np.array(rec["v"]), joint_force=np.array(rec["F"]),
         drive_torque=np.array(rec["tau"], dtype=float), kinetic=np.array(rec["T"]), strain=np.array(rec["U"]),
         angular_momentum=np.array(rec["L"]), violation=np.array(rec["viol"]), balances=tuple(balances),
-        n_steps=n_steps, n_step_end_balances=n_end, reference_velocity_jump=0.0)
+        n_steps=n_steps, n_step_end_balances=n_end, reference_velocity_jump=0.0, n_rejected_steps=n_rejected)
 
 
 # --------------------------------------------------------------------------- prescribed path

@@ -16,8 +16,11 @@ about the thin direction, ``I = width thickness^3 / 12``).  ``velocity`` is the
 mass's velocity along y (the tip moves at ``+omega L``), ``initial_gap`` its
 normal distance ahead of the tip at ``t = 0``.  ``integrator.path``:
 ``prescribed`` (default; exact modal propagation under the drive, method
-``exact``) or ``general`` (eqs. 1-3 with Runge-Kutta, method ``rk4``; needed
-when ``drive.constraint`` is false).
+``exact``) or ``general`` (eqs. 1-3, needed when ``drive.constraint`` is
+false) with method ``rk4`` (fixed step ``time_step``) or ``dopri5`` (variable
+step from the embedded error estimate, ``rtol``, ``atol``, starting from and
+restarted after each balance at ``time_step``, at most ``max_step``, default
+``time_step``, failing below ``min_step``).
 """
 
 from __future__ import annotations
@@ -34,7 +37,7 @@ from gimb.schema import ConfigError
 
 TOP_KEYS = frozenset({"case", "name", "description", "beam", "rigid_body", "drive", "coordinates", "impact",
                       "integrator", "output"})
-METHODS = {"prescribed": "exact", "general": "rk4"}
+METHODS = {"prescribed": ("exact",), "general": ("rk4", "dopri5")}
 
 
 @dataclass(frozen=True)
@@ -78,6 +81,10 @@ class IntegratorSpec:
     time_step: float
     end_time: float
     projection: bool
+    rtol: float
+    atol: float
+    max_step: float | None
+    min_step: float | None
 
 
 @dataclass(frozen=True)
@@ -152,16 +159,26 @@ def _impact(raw) -> ImpactSpec:
 
 def _integrator(raw, drive: DriveSpec) -> IntegratorSpec:
     p = "integrator"
-    d = S.section(raw, p, {"path", "method", "time_step", "end_time", "projection"})
+    d = S.section(raw, p, {"path", "method", "time_step", "end_time", "projection", "rtol", "atol", "max_step",
+                           "min_step"})
     path = S.choice(d, "path", p, PATHS, default="prescribed")
-    method = S.choice(d, "method", p, (METHODS[path],), default=METHODS[path])
+    method = S.choice(d, "method", p, METHODS[path], default=METHODS[path][0])
+    if method != "dopri5":
+        for key in ("rtol", "atol", "max_step", "min_step"):
+            if d.get(key) is not None:
+                raise ConfigError(f"integrator.{key}", d[key], "no step control with a fixed-step method "
+                                  "(use integrator.method: dopri5 on the general path)")
     if path == "prescribed" and not drive.constraint:
         raise ConfigError("integrator.path", d.get("path", "prescribed"),
                           "general when drive.constraint is false (the prescribed path needs the drive)")
     spec = IntegratorSpec(path=path, method=method,
                           time_step=S.number(d, "time_step", p, positive=True),
                           end_time=S.number(d, "end_time", p, positive=True),
-                          projection=S.boolean(d, "projection", p, default=True))
+                          projection=S.boolean(d, "projection", p, default=True),
+                          rtol=S.number(d, "rtol", p, default=1e-8, positive=True, high=0.1),
+                          atol=S.number(d, "atol", p, default=1e-12, positive=True),
+                          max_step=S.optional_number(d, "max_step", p, positive=True),
+                          min_step=S.optional_number(d, "min_step", p, positive=True))
     if spec.time_step > spec.end_time:
         raise ConfigError("integrator.time_step", d["time_step"],
                           f"a step no longer than integrator.end_time = {spec.end_time:g} s")

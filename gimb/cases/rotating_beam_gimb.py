@@ -33,7 +33,8 @@ def build(case):
     opts = SimOptions(restitution=i.restitution, tolerance=i.tolerance, calls_after_impact=i.calls_after_impact,
                       detection=i.detection, max_balances=i.max_balances, time_step=g.time_step,
                       end_time=g.end_time, path=g.path, record_every=case.output.every,
-                      projection=g.projection)
+                      projection=g.projection, method=g.method, rtol=g.rtol, atol=g.atol,
+                      max_step=g.max_step, min_step=g.min_step)
     return model, q0, v0, opts
 
 
@@ -42,7 +43,7 @@ RK4_STABILITY = 2.78  # |h * omega| limit of the classical Runge-Kutta method on
 
 def check_step(model, opts) -> None:
     """Refuse a general-path step beyond RK4's stability limit for the highest retained frequency."""
-    if opts.path != "general" or model.n_f == 0:
+    if opts.path != "general" or opts.method != "rk4" or model.n_f == 0:
         return
     import scipy.linalg
 
@@ -164,7 +165,8 @@ def solve_rotating(case) -> RunOutput:
          "max_constraint_violation": float(np.max(h.violation[:, 0])),
          "max_velocity_violation": float(np.max(h.violation[:, 1])),
          "max_penetration": float(max(0.0, -col["gap"].min())) if n_b else 0.0,
-         "n_steps": int(h.n_steps), "n_step_end_balances": int(h.n_step_end_balances)}
+         "n_steps": int(h.n_steps), "n_rejected_steps": int(h.n_rejected_steps),
+         "n_step_end_balances": int(h.n_step_end_balances)}
     if n_b:
         s["first_balance"] = {"time": float(col["t"][0]), "impulse": float(col["H"][0]),
                               "impactor_jump": float(jump[0]), "vertical_impulse": float(P[0, 1]),
