@@ -40,8 +40,8 @@ from scipy.optimize import brentq
 
 from gimb.exp_poly import exp_poly_integral, first_fall, moments, real_roots, shift, trim
 
-# Largest beta * tau on one piece: keeps the series of the exponential moments short.
-_X_MAX = 8.0
+# Window segments evaluated at once by the energy cross term (bounds its memory).
+_CROSS_CHUNK = 200_000
 
 
 @dataclass(frozen=True)
@@ -236,10 +236,23 @@ class StVenantSolution:
         constant, so the integrand is a polynomial of degree ``2 (n_coef - 1)``.
         """
         th = th.ravel()
-        n = len(th)
         lo = np.searchsorted(self.starts, th - 1.0, "right")
         hi = np.searchsorted(self.starts, th, "left")
         cnt = np.maximum(hi - lo, 0)
+        # A light impactor makes thousands of pieces per return time: bound the
+        # work arrays by evaluating the output times in chunks.
+        total = np.cumsum(cnt + 2)
+        if total[-1] > _CROSS_CHUNK:
+            out = np.empty(len(th))
+            edges = np.searchsorted(total, np.arange(_CROSS_CHUNK, total[-1], _CROSS_CHUNK), "right")
+            for a, z in zip(np.r_[0, edges], np.r_[edges, len(th)]):
+                if z > a:
+                    out[a:z] = self._cross_chunk(th[a:z], lo[a:z], cnt[a:z])
+            return out
+        return self._cross_chunk(th, lo, cnt)
+
+    def _cross_chunk(self, th: np.ndarray, lo: np.ndarray, cnt: np.ndarray) -> np.ndarray:
+        n = len(th)
         row = np.repeat(np.arange(n), cnt)
         off = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
         b = self.starts[np.repeat(lo, cnt) + off]
@@ -382,7 +395,7 @@ def st_venant(E: float, rho: float, A: float, L: float, m: float, v0: float, end
     T = 2.0 * L * math.sqrt(rho / E)
     b = 2.0 * rho * A * L / m
     end = end_time / T
-    hmax = min(1.0, _X_MAX / b)
+    hmax = 1.0  # a piece never spans more than one return time (its source is one T earlier)
 
     starts, coefs, f_start, q_start = [], [], [], []
     phases = [(0.0, True, 0.0, 1.0)]

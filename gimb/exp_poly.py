@@ -12,9 +12,13 @@ import math
 import numpy as np
 from numpy.polynomial import polynomial as P
 from scipy.optimize import brentq
+from scipy.special import gammainc, gammaln
 
 # Trailing coefficients below this fraction of a piece's size are round-off and dropped.
 TRIM = 1e-18
+# Up to this x = b tau the moments are summed as a series; beyond, through the
+# regularised incomplete gamma function (the series would need about x terms).
+SERIES_X = 8.0
 
 
 def shift(c: np.ndarray, d: float) -> np.ndarray:
@@ -40,25 +44,39 @@ def trim(c: np.ndarray, h: float) -> np.ndarray:
 def moments(tau: np.ndarray, b: float, n: int) -> np.ndarray:
     """``E_k = int_0^tau s^k exp(-b s) ds``, k < n, shape ``tau.shape + (n,)``.
 
-    Series of positive terms, ``E_k = tau^(k+1) e^-x sum_j x^j / ((k+1)...(k+1+j))``
-    with ``x = b tau``: exact to round-off for every ``b`` (no 1/b cancellation).
+    For ``x = b tau <= SERIES_X`` a series of positive terms,
+    ``E_k = tau^(k+1) e^-x sum_j x^j / ((k+1)...(k+1+j))``, exact to round-off
+    for every ``b`` (no 1/b cancellation); beyond, ``k! P(k+1, x) / b^(k+1)``
+    with the regularised incomplete gamma function ``P``, which has no
+    cancellation there.
     """
     tau = np.asarray(tau, dtype=float)[..., None]
     k = np.arange(n)
     x = b * tau
+    small = x <= SERIES_X
+    xs = np.where(small, x, 0.0)
     term = np.broadcast_to(1.0 / (k + 1.0), tau.shape[:-1] + (n,)).copy()
     total = term.copy()
     for j in range(1, 400):
-        term *= x / (k + 1.0 + j)
+        term *= xs / (k + 1.0 + j)
         total += term
         if not (term > 1e-17 * total).any():
             break
-    return tau ** (k + 1) * np.exp(-x) * total
+    series = tau ** (k + 1) * np.exp(-x) * total
+    if small.all():
+        return series
+    large = np.exp(gammaln(k + 1.0) - (k + 1.0) * math.log(b)) * gammainc(k + 1.0, x)
+    return np.where(small, series, large)
 
 
 def exp_poly_integral(c: np.ndarray, b: float, tau: float) -> float:
-    """``int_0^tau exp(-b s) sum_k c_k s^k ds`` (the series of :func:`moments`, one scalar ``tau``)."""
-    x, total = b * tau, 0.0
+    """``int_0^tau exp(-b s) sum_k c_k s^k ds`` (as :func:`moments`, one scalar ``tau``)."""
+    x = b * tau
+    if x > SERIES_X:
+        k = np.arange(len(c), dtype=float)
+        return float(np.sum(np.asarray(c) * np.exp(gammaln(k + 1.0) - (k + 1.0) * math.log(b))
+                            * gammainc(k + 1.0, x)))
+    total = 0.0
     for k, ck in enumerate(c):
         term = 1.0 / (k + 1)
         s, j = term, 0

@@ -194,7 +194,7 @@ def test_velocity_jumps_where_the_reflected_front_passes(paper_solution):
         assert ds == pytest.approx(SIGMA0, rel=1e-12)
 
 
-@pytest.mark.parametrize("alpha", [0.6, 1.0, 2.0, 5.0, 20.0], ids=lambda a: f"alpha={a}")
+@pytest.mark.parametrize("alpha", [0.6, 1.0, 2.0, 5.0, 20.0, 2.0e3, 2.0e4], ids=lambda a: f"alpha={a}")
 def test_first_contact_closed_form(alpha):
     """For alpha above ~0.53 the first contact ends within (T, 2T).  There phi(t - T) = v0 e^(-beta (t - T)),
     the delay equation gives v = e^(-beta tau) (e^(-2 alpha) - 2 beta tau), tau = t - T, and the stress
@@ -309,7 +309,7 @@ def test_light_impactor_limit():
 
 # --- conservation and consistency ------------------------------------------------------
 
-@pytest.mark.parametrize("alpha", [0.05, 1.0, 5.0], ids=lambda a: f"alpha={a}")
+@pytest.mark.parametrize("alpha", [0.05, 1.0, 5.0, 300.0], ids=lambda a: f"alpha={a}")
 def test_energy_is_conserved_to_round_off(alpha):
     """No loss mechanism in section 3's model: impactor + bar energy stays the initial m v0^2 / 2."""
     sol = unit_bar(alpha, 12.0)
