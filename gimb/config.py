@@ -31,14 +31,14 @@ class _Loader(yaml.SafeLoader):
 _Loader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT, list("-+0123456789."))
 
 
-def parse_yaml(text: str, where: str = "case file") -> Any:
+def parse_yaml(text: str, where: str = "case file", expected: str = "a YAML mapping") -> Any:
     """Parse YAML text safely; a syntax error becomes a :class:`ConfigError`."""
     try:
         return yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         at = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
-        raise ConfigError(where, f"invalid YAML{at}", "a YAML mapping") from None
+        raise ConfigError(where, f"invalid YAML{at}", expected) from None
 
 
 def read_raw(path: str | Path) -> dict:
@@ -60,7 +60,7 @@ def parse_assignment(item: str) -> tuple[str, Any]:
     key = key.strip()
     if not sep or not key or any(not part for part in key.split(".")):
         raise ConfigError("--set", item, "KEY.PATH=VALUE")
-    return key, parse_yaml(value, f"--set {key}")
+    return key, parse_yaml(value, f"--set {key}", "a YAML value (quote flow mappings: 'coordinates={kind: nodal}')")
 
 
 def set_path(raw: dict, key: str, value: Any) -> dict:

@@ -24,7 +24,9 @@ Two ways of deciding when a balance (eq. 6) is due:
     (``|v_n| dt``) to every balance, the paper's own Tables 4-5 effect.  When the mass is
     already on the far side at the first check after a balance (a contact
     re-made within one step, or within the ``calls_after_impact`` window) the
-    step-end state is used, as in ``every_step``.
+    step-end state is used, as in ``every_step``: at most one balance per step.
+    Locating such re-contacts too would let them accumulate without end when
+    e < 1 (each rebound slower than the last, as a ball bouncing to rest).
 
 After a balance, ``calls_after_impact`` steps are integrated without any
 contact check (section 5.1).

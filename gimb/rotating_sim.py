@@ -31,7 +31,6 @@ from gimb.rotating_model import (THETA, RotatingBeamModel, angular_momentum, for
                                  mass_matrix, strain_energy)
 
 PATHS = ("prescribed", "general")
-_PROBE = 1e-6  # fraction of a step probed after a balance to find the separated side
 
 
 @dataclass(frozen=True)
@@ -180,11 +179,8 @@ def simulate_general(m: RotatingBeamModel, p: SimOptions, q0: np.ndarray, v0: np
         else:
             g_new = float(il.side(mem, dn_new))
             kind = il.crossing(mem, float(il.side(mem, dn)), g_new)
-            lo = 0.0
-            if kind == "penetrated" and mem.just_balanced and g_at(_PROBE * h) > 0.0:
-                kind, lo = "root", _PROBE * h
-            if kind == "root":
-                tau = _root(g_at, lo, h)
+            if kind == "root":  # crossing() never locates in the step after a balance (see above)
+                tau = _root(g_at, 0.0, h)
                 new = step(s, tau)[0]
                 dn_new, vn_new, gap = _kin(m, new)
                 event = bool(il.approaching(mem, vn_new))
@@ -292,22 +288,29 @@ def simulate_prescribed(m: RotatingBeamModel, p: SimOptions, q0: np.ndarray, v0:
                 i0 = int(idx[0])
                 if mem.just_balanced:
                     kind = il.crossing(mem, g[i0], g[i0 + 1])
-                    if kind == "penetrated":
-                        t_a = seg.t + (ks[i0] - 1) * dt
-                        t_probe = t_a + _PROBE * (times[i0] - t_a)
-                        if g_scalar(t_probe) > 0.0:
-                            hit, t_hit, located = i0, _root(g_scalar, t_probe, times[i0]), True
-                        elif il.approaching(mem, kin.v_n[i0]):
-                            hit, t_hit = i0, times[i0]
-                            n_end += 1
+                    # At most one balance per detection step: a contact re-made within
+                    # the step after a balance is balanced at the step's end (as in
+                    # every_step), never located inside it -- with e < 1 located
+                    # re-contacts would accumulate without end (Zeno).
+                    if kind == "penetrated" and il.approaching(mem, kin.v_n[i0]):
+                        hit, t_hit = i0, times[i0]
+                        n_end += 1
                     mem = il.checked(mem)
                     idx = idx[1:]
                 if hit is None and idx.size:
+                    # a sign change to locate, or (il.crossing's "penetrated") a step that
+                    # starts on the far side and still approaches: balanced at its end
                     cross = (g[idx] > 0.0) & (g[idx + 1] <= 0.0)
-                    if cross.any():
-                        i = int(idx[np.argmax(cross)])
-                        t_a = seg.t + (ks[i] - 1) * dt
-                        hit, t_hit, located = i, _root(g_scalar, t_a, times[i]), True
+                    stuck = (g[idx] <= 0.0) & (g[idx + 1] <= 0.0) & il.approaching(mem, kin.v_n[idx])
+                    if (cross | stuck).any():
+                        k = int(np.argmax(cross | stuck))
+                        i = int(idx[k])
+                        if cross[k]:
+                            t_a = seg.t + (ks[i] - 1) * dt
+                            hit, t_hit, located = i, _root(g_scalar, t_a, times[i]), True
+                        else:
+                            hit, t_hit = i, times[i]
+                            n_end += 1
         if hit is None:
             n_steps += ks.size
             dn_prev, vn_prev = kin.d_n[-1], kin.v_n[-1]
