@@ -21,7 +21,7 @@ from gimb import schema as S
 from gimb.bar import assemble_bar
 from gimb.cases.bar_exact import solve_exact
 from gimb.cases.bar_gimb import solve_gimb
-from gimb.cases.common import CoordinatesSpec, coordinates
+from gimb.cases.common import CoordinatesSpec, coordinates, step_and_end
 from gimb.reduction import lowest_modes
 from gimb.schema import ConfigError
 
@@ -122,20 +122,12 @@ def _impact(raw) -> ImpactSpec:
 def _integrator(raw) -> IntegratorSpec:
     p = "integrator"
     d = S.section(raw, p, {"method", "gamma", "beta", "time_step", "end_time", "min_time_step"})
-    spec = IntegratorSpec(
-        method=S.choice(d, "method", p, ("newmark",), default="newmark"),
-        gamma=S.number(d, "gamma", p, default=0.5, low=0.5, high=1.0),
-        beta=S.number(d, "beta", p, default=0.25, low=0.0, high=0.5),
-        time_step=S.number(d, "time_step", p, positive=True),
-        end_time=S.number(d, "end_time", p, positive=True),
-        min_time_step=S.optional_number(d, "min_time_step", p, positive=True),
-    )
-    if spec.time_step > spec.end_time:
-        raise ConfigError("integrator.time_step", d["time_step"],
-                          f"a step no longer than integrator.end_time = {spec.end_time:g} s")
-    if spec.end_time / spec.time_step > 1e9:
-        raise ConfigError("integrator.time_step", d["time_step"],
-                          "at most 1e9 steps up to integrator.end_time")
+    method = S.choice(d, "method", p, ("newmark",), default="newmark")
+    gamma = S.number(d, "gamma", p, default=0.5, low=0.5, high=1.0)
+    beta = S.number(d, "beta", p, default=0.25, low=0.0, high=0.5)
+    time_step, end_time = step_and_end(d, p)
+    spec = IntegratorSpec(method=method, gamma=gamma, beta=beta, time_step=time_step, end_time=end_time,
+                          min_time_step=S.optional_number(d, "min_time_step", p, positive=True))
     if spec.min_time_step is not None and spec.min_time_step > spec.time_step:
         raise ConfigError("integrator.min_time_step", d["min_time_step"],
                           f"a step no longer than integrator.time_step = {spec.time_step:g} s")

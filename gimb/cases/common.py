@@ -32,3 +32,16 @@ def coordinates(raw, kinds: tuple[str, ...], n_free: int, n_elements_key: str, n
         raise ConfigError("coordinates.n_modes", n_modes,
                           f"at most the {n_free} free degrees of freedom of {n_elements_key} = {n_elements}")
     return CoordinatesSpec(kind, n_modes)
+
+
+def step_and_end(d: dict, p: str) -> tuple[float, float]:
+    """``time_step`` and ``end_time`` of an integrator section: positive, the step no longer
+    than the end time, at most 1e9 steps."""
+    time_step = S.number(d, "time_step", p, positive=True)
+    end_time = S.number(d, "end_time", p, positive=True)
+    if time_step > end_time:
+        raise ConfigError(f"{p}.time_step", d["time_step"],
+                          f"a step no longer than {p}.end_time = {end_time:g} s")
+    if end_time / time_step > 1e9:
+        raise ConfigError(f"{p}.time_step", d["time_step"], f"at most 1e9 steps up to {p}.end_time")
+    return time_step, end_time

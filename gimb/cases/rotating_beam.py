@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from gimb import schema as S
-from gimb.cases.common import CoordinatesSpec, coordinates
+from gimb.cases.common import CoordinatesSpec, coordinates, step_and_end
 from gimb.impact_logic import DETECTIONS
 from gimb.rotating_sim import PATHS
 from gimb.schema import ConfigError
@@ -171,20 +171,13 @@ def _integrator(raw, drive: DriveSpec) -> IntegratorSpec:
     if path == "prescribed" and not drive.constraint:
         raise ConfigError("integrator.path", d.get("path", "prescribed"),
                           "general when drive.constraint is false (the prescribed path needs the drive)")
-    spec = IntegratorSpec(path=path, method=method,
-                          time_step=S.number(d, "time_step", p, positive=True),
-                          end_time=S.number(d, "end_time", p, positive=True),
+    time_step, end_time = step_and_end(d, p)
+    return IntegratorSpec(path=path, method=method, time_step=time_step, end_time=end_time,
                           projection=S.boolean(d, "projection", p, default=True),
                           rtol=S.number(d, "rtol", p, default=1e-8, positive=True, high=0.1),
                           atol=S.number(d, "atol", p, default=1e-12, positive=True),
                           max_step=S.optional_number(d, "max_step", p, positive=True),
                           min_step=S.optional_number(d, "min_step", p, positive=True))
-    if spec.time_step > spec.end_time:
-        raise ConfigError("integrator.time_step", d["time_step"],
-                          f"a step no longer than integrator.end_time = {spec.end_time:g} s")
-    if spec.end_time / spec.time_step > 1e9:
-        raise ConfigError("integrator.time_step", d["time_step"], "at most 1e9 steps up to integrator.end_time")
-    return spec
 
 
 def _output(raw) -> OutputSpec:
